@@ -1,0 +1,198 @@
+#include "partition/distributed_mesh.hpp"
+
+#include "core/collective_error.hpp"
+#include "mesh/readers/mesh_reader.hpp"
+
+#include <algorithm>
+#include <unordered_map>
+
+namespace spinflex {
+namespace {
+
+void append_cell(PartData& data, const Mesh& mesh, Index cell, int owner) {
+    data.cell_global_ids.push_back(cell);
+    data.cell_owners.push_back(owner);
+    data.cell_types.push_back(std::uint8_t(mesh.cell_types[cell]));
+    for (Index node : mesh.nodes_of_cell(cell)) data.cell_nodes.push_back(node);
+    data.cell_node_offsets.push_back(std::int32_t(data.cell_nodes.size()));
+}
+
+} // namespace
+
+std::vector<PartData> split_mesh(const Mesh& mesh, const std::vector<int>& cell_part, int parts) {
+    std::vector<std::vector<Index>> owned(parts), ghosts(parts);
+    for (Index c = 0; c < mesh.cell_count(); ++c) owned[cell_part[c]].push_back(c);
+    for (Index f = 0; f < mesh.interior_face_count; ++f) {
+        const Index a = mesh.face_owner[f], b = mesh.face_neighbour[f];
+        if (cell_part[a] == cell_part[b]) continue;
+        ghosts[cell_part[a]].push_back(b);
+        ghosts[cell_part[b]].push_back(a);
+    }
+    // A node belongs to the part of the lowest-numbered cell that uses it.
+    std::vector<int> node_owner(mesh.node_count());
+    for (Index n = 0; n < mesh.node_count(); ++n) node_owner[n] = cell_part[mesh.node_cells[mesh.node_cell_offsets[n]]];
+
+    std::vector<PartData> result(parts);
+    for (int p = 0; p < parts; ++p) {
+        PartData& data = result[p];
+        data.part = p;
+        data.parts = parts;
+        data.global_cell_count = mesh.cell_count();
+        data.global_node_count = mesh.node_count();
+        data.global_boundary_face_count = mesh.boundary_face_count();
+        data.marker_names = mesh.marker_names;
+        data.cell_node_offsets.assign(1, 0);
+        data.boundary_face_node_offsets.assign(1, 0);
+        auto& ghost = ghosts[p];
+        std::sort(ghost.begin(), ghost.end());
+        ghost.erase(std::unique(ghost.begin(), ghost.end()), ghost.end());
+        for (Index c : owned[p]) append_cell(data, mesh, c, p);
+        data.owned_cell_count = std::int32_t(owned[p].size());
+        for (Index c : ghost) append_cell(data, mesh, c, cell_part[c]);
+        std::vector<std::int64_t> nodes(data.cell_nodes);
+        std::sort(nodes.begin(), nodes.end());
+        nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+        data.node_global_ids = nodes;
+        for (std::int64_t n : nodes) {
+            data.node_owners.push_back(node_owner[n]);
+            const Vec3& x = mesh.nodes[n];
+            data.node_coordinates.insert(data.node_coordinates.end(), {x.x, x.y, x.z});
+        }
+        for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
+            if (cell_part[mesh.face_owner[f]] != p) continue;
+            data.boundary_face_global_ids.push_back(f - mesh.interior_face_count);
+            for (Index node : mesh.nodes_of_face(f)) data.boundary_face_nodes.push_back(node);
+            data.boundary_face_node_offsets.push_back(std::int32_t(data.boundary_face_nodes.size()));
+            data.boundary_face_markers.push_back(mesh.face_marker[f]);
+        }
+    }
+    return result;
+}
+
+DistributedMesh make_distributed_mesh(const Communicator& communicator, const PartData& part,
+                                      const std::string& source) {
+    DistributedMesh result;
+    result.rank = communicator.rank();
+    result.ranks = communicator.size();
+    result.global_cell_count = part.global_cell_count;
+    result.global_node_count = part.global_node_count;
+    result.global_boundary_face_count = part.global_boundary_face_count;
+    Mesh& mesh = result.mesh;
+    std::unordered_map<std::int64_t, Index> local_node;
+    local_node.reserve(part.node_global_ids.size());
+    for (std::size_t n = 0; n < part.node_global_ids.size(); ++n) local_node.emplace(part.node_global_ids[n], Index(n));
+    auto to_local = [&](std::int64_t global) {
+        const auto it = local_node.find(global);
+        if (it == local_node.end()) throw Error(source + ": part " + std::to_string(part.part) +
+                                                " uses node " + std::to_string(global) + " that it does not hold");
+        return it->second;
+    };
+    mesh.nodes.resize(part.node_global_ids.size());
+    for (std::size_t n = 0; n < mesh.nodes.size(); ++n)
+        mesh.nodes[n] = {part.node_coordinates[3 * n], part.node_coordinates[3 * n + 1], part.node_coordinates[3 * n + 2]};
+    mesh.node_global_ids = part.node_global_ids;
+    mesh.node_owner_rank.assign(part.node_owners.begin(), part.node_owners.end());
+    for (std::uint8_t type : part.cell_types) {
+        if (type >= cell_type_count) throw Error(source + ": invalid cell type in part data");
+        mesh.cell_types.push_back(CellType(type));
+    }
+    mesh.cell_node_offsets = part.cell_node_offsets;
+    mesh.cell_nodes.resize(part.cell_nodes.size());
+    for (std::size_t k = 0; k < part.cell_nodes.size(); ++k) mesh.cell_nodes[k] = to_local(part.cell_nodes[k]);
+    mesh.cell_global_ids = part.cell_global_ids;
+    mesh.cell_owner_rank.assign(part.cell_owners.begin(), part.cell_owners.end());
+    mesh.owned_cell_count = part.owned_cell_count;
+    mesh.marker_names = part.marker_names;
+    std::vector<Index> face_nodes(part.boundary_face_nodes.size());
+    for (std::size_t k = 0; k < face_nodes.size(); ++k) face_nodes[k] = to_local(part.boundary_face_nodes[k]);
+    build_connectivity(mesh, part.boundary_face_node_offsets, face_nodes, part.boundary_face_markers, source);
+    for (GlobalIndex& id : mesh.boundary_face_global_ids) id = part.boundary_face_global_ids[id];
+    result.cell_halo = HaloExchange(communicator, mesh.cell_global_ids, mesh.cell_owner_rank);
+    result.node_halo = HaloExchange(communicator, mesh.node_global_ids, mesh.node_owner_rank);
+    return result;
+}
+
+namespace {
+
+void send_part(const Communicator& c, const PartData& d, int to) {
+    c.send(std::vector<std::int64_t>{d.part, d.parts, d.global_cell_count, d.global_node_count,
+                                     d.global_boundary_face_count, d.owned_cell_count},
+           to, 1);
+    c.send(d.cell_global_ids, to, 2);
+    c.send(d.cell_owners, to, 3);
+    c.send(d.cell_types, to, 4);
+    c.send(d.cell_node_offsets, to, 5);
+    c.send(d.cell_nodes, to, 6);
+    c.send(d.node_global_ids, to, 7);
+    c.send(d.node_owners, to, 8);
+    c.send(d.node_coordinates, to, 9);
+    c.send(d.boundary_face_global_ids, to, 10);
+    c.send(d.boundary_face_node_offsets, to, 11);
+    c.send(d.boundary_face_nodes, to, 12);
+    c.send(d.boundary_face_markers, to, 13);
+    std::vector<char> names;
+    for (const std::string& name : d.marker_names) names.insert(names.end(), name.c_str(), name.c_str() + name.size() + 1);
+    c.send(names, to, 14);
+}
+
+PartData receive_part(const Communicator& c) {
+    PartData d;
+    const auto header = c.receive<std::int64_t>(0, 1);
+    d.part = int(header[0]);
+    d.parts = int(header[1]);
+    d.global_cell_count = header[2];
+    d.global_node_count = header[3];
+    d.global_boundary_face_count = header[4];
+    d.owned_cell_count = std::int32_t(header[5]);
+    d.cell_global_ids = c.receive<std::int64_t>(0, 2);
+    d.cell_owners = c.receive<std::int32_t>(0, 3);
+    d.cell_types = c.receive<std::uint8_t>(0, 4);
+    d.cell_node_offsets = c.receive<std::int32_t>(0, 5);
+    d.cell_nodes = c.receive<std::int64_t>(0, 6);
+    d.node_global_ids = c.receive<std::int64_t>(0, 7);
+    d.node_owners = c.receive<std::int32_t>(0, 8);
+    d.node_coordinates = c.receive<double>(0, 9);
+    d.boundary_face_global_ids = c.receive<std::int64_t>(0, 10);
+    d.boundary_face_node_offsets = c.receive<std::int32_t>(0, 11);
+    d.boundary_face_nodes = c.receive<std::int64_t>(0, 12);
+    d.boundary_face_markers = c.receive<std::int32_t>(0, 13);
+    const auto names = c.receive<char>(0, 14);
+    for (std::size_t begin = 0; begin < names.size();) {
+        const std::size_t end = std::find(names.begin() + begin, names.end(), '\0') - names.begin();
+        d.marker_names.emplace_back(names.begin() + begin, names.begin() + end);
+        begin = end + 1;
+    }
+    return d;
+}
+
+} // namespace
+
+DistributedMesh distribute_mesh(const Communicator& communicator, const std::string& path,
+                                PartitionReport* report) {
+    std::string failure;
+    std::vector<PartData> parts;
+    PartitionReport local_report;
+    if (communicator.is_root()) {
+        try {
+            const Mesh mesh = read_mesh(path);
+            const std::vector<int> cell_part = partition_cells(mesh, communicator.size(), &local_report);
+            parts = split_mesh(mesh, cell_part, communicator.size());
+        } catch (const std::exception& error) {
+            failure = error.what();
+        }
+    }
+    communicator.broadcast(failure);
+    if (!failure.empty()) throw CollectiveError(failure);
+    PartData mine;
+    if (communicator.is_root()) {
+        for (int r = 1; r < communicator.size(); ++r) send_part(communicator, parts[r], r);
+        mine = std::move(parts[0]);
+        parts.clear();
+    } else {
+        mine = receive_part(communicator);
+    }
+    if (report) *report = local_report;
+    return make_distributed_mesh(communicator, mine, path);
+}
+
+} // namespace spinflex

@@ -1,0 +1,44 @@
+// Strict reading of YAML configuration files: unknown keys are errors that name the key
+// and list the valid ones; missing keys and values of the wrong type are errors that
+// name the file and line.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <vector>
+
+namespace spinflex {
+
+class ConfigSection {
+  public:
+    ConfigSection(YAML::Node node, std::string file, std::string path);
+    static ConfigSection load(const std::string& file); // whole file
+
+    // Throws when the section has a key not in `allowed`.
+    void allow_only(const std::vector<std::string>& allowed) const;
+    bool has(const std::string& key) const;
+    ConfigSection section(const std::string& key) const;
+
+    double number(const std::string& key) const;
+    double number(const std::string& key, double fallback) const;
+    long long integer(const std::string& key) const;
+    long long integer(const std::string& key, long long fallback) const;
+    std::string text(const std::string& key) const;
+    std::string text(const std::string& key, const std::string& fallback) const;
+    std::vector<double> numbers(const std::string& key) const;
+    bool flag(const std::string& key, bool fallback) const;
+    // A path in the file, relative to the config file's folder unless absolute.
+    std::string file_path(const std::string& key) const;
+
+    const std::string& file() const { return file_; }
+    const YAML::Node& node() const { return node_; }
+    [[noreturn]] void fail(const std::string& key, const std::string& message) const;
+
+  private:
+    YAML::Node value(const std::string& key) const;
+    YAML::Node node_;
+    std::string file_, path_;
+};
+
+} // namespace spinflex

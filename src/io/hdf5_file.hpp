@@ -1,0 +1,78 @@
+// Thin RAII layer over the HDF5 C API: files (serial or parallel MPI-IO), whole
+// datasets of double / int32 / int64 / uint8, attributes, and collective writes of
+// rows at given global positions (cell fields in global numbering).
+#pragma once
+
+#include <hdf5.h>
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace spinflex {
+
+class Hdf5Handle {
+  public:
+    Hdf5Handle() = default;
+    Hdf5Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+    Hdf5Handle(Hdf5Handle&& other) noexcept { *this = std::move(other); }
+    Hdf5Handle& operator=(Hdf5Handle&& other) noexcept;
+    Hdf5Handle(const Hdf5Handle&) = delete;
+    Hdf5Handle& operator=(const Hdf5Handle&) = delete;
+    ~Hdf5Handle() { reset(); }
+    void reset();
+    hid_t get() const { return id_; }
+
+  private:
+    hid_t id_ = -1;
+    herr_t (*close_)(hid_t) = nullptr;
+};
+
+enum class Hdf5Mode { create, read, read_write };
+
+class Hdf5File {
+  public:
+    // parallel = true: collective open on every rank through MPI-IO.
+    Hdf5File(const std::string& path, Hdf5Mode mode, bool parallel = false);
+    hid_t id() const { return file_.get(); }
+    const std::string& path() const { return path_; }
+    void flush() const;
+    void close() { file_.reset(); }
+
+    bool exists(const std::string& name) const;
+    void create_group(const std::string& name) const; // also creates missing parents
+
+    // Whole dataset from one process (serial files), shape rows x columns.
+    template <class T>
+    void write(const std::string& name, std::span<const T> data, std::size_t columns = 1) const;
+    template <class T> std::vector<T> read(const std::string& name) const;
+    std::vector<std::size_t> shape(const std::string& name) const;
+
+    // Collective (parallel file): dataset of global_rows x columns; this rank writes the
+    // rows listed in `rows` (global positions) with `data` (rows.size() x columns).
+    template <class T>
+    void write_rows(const std::string& name, std::size_t global_rows, std::size_t columns,
+                    std::span<const std::int64_t> rows, std::span<const T> data) const;
+    // Independent read of selected rows (any file).
+    template <class T>
+    std::vector<T> read_rows(const std::string& name, std::span<const std::int64_t> rows) const;
+
+    void write_attribute(const std::string& object, const std::string& name, double value) const;
+    void write_attribute(const std::string& object, const std::string& name, long long value) const;
+    void write_attribute(const std::string& object, const std::string& name, const std::string& value) const;
+    double read_double_attribute(const std::string& object, const std::string& name) const;
+    long long read_integer_attribute(const std::string& object, const std::string& name) const;
+    std::string read_string_attribute(const std::string& object, const std::string& name) const;
+
+    void write_strings(const std::string& name, const std::vector<std::string>& values) const;
+    std::vector<std::string> read_strings(const std::string& name) const;
+
+  private:
+    [[noreturn]] void fail(const std::string& what) const;
+    std::string path_;
+    bool parallel_ = false;
+    Hdf5Handle file_;
+};
+
+} // namespace spinflex

@@ -1,0 +1,30 @@
+// Extendable, chunked time-history dataset (rows x columns of double) that a run
+// appends one row to per step or iteration; flushed on every append so that a crash
+// loses nothing already written. Written by one process (rank 0).
+#pragma once
+
+#include "io/hdf5_file.hpp"
+
+#include <span>
+#include <string>
+#include <vector>
+
+namespace spinflex {
+
+class TimeHistory {
+  public:
+    // Creates the dataset (with a "columns" attribute naming each column) or, when it
+    // exists, continues it (restart): existing rows are kept.
+    TimeHistory(const Hdf5File& file, const std::string& name, const std::vector<std::string>& columns);
+    void append(std::span<const double> row);
+    std::size_t rows() const { return rows_; }
+
+  private:
+    const Hdf5File& file_;
+    std::string name_;
+    std::size_t columns_ = 0, rows_ = 0;
+};
+
+std::vector<double> read_history(const Hdf5File& file, const std::string& name, std::size_t& columns);
+
+} // namespace spinflex

@@ -1,0 +1,33 @@
+# Test suite (ctest). MPI tests run on 1 and 2 ranks; the generated meshes come from
+# the generate_test_meshes fixture, which runs gmsh on the project's .geo scripts.
+set(SPINFLEX_TEST_MESHES ${CMAKE_BINARY_DIR}/test-meshes)
+set(SPINFLEX_TEST_OUTPUT ${CMAKE_BINARY_DIR}/test-output)
+set(test_environment SPINFLEX_TEST_MESHES=${SPINFLEX_TEST_MESHES} SPINFLEX_TEST_OUTPUT=${SPINFLEX_TEST_OUTPUT}
+    OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
+set(mpirun ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root)
+
+add_test(NAME generate_test_meshes
+         COMMAND ${CMAKE_SOURCE_DIR}/scripts/generate-test-meshes.sh ${SPINFLEX_TEST_MESHES})
+set_tests_properties(generate_test_meshes PROPERTIES FIXTURES_SETUP meshes TIMEOUT 300)
+
+add_executable(spinflex_tests test_mesh_readers.cpp test_mesh_errors.cpp test_case_meshes.cpp
+  test_beam_model.cpp test_spinning_equations.cpp test_hlm_integrator.cpp test_modal_models.cpp)
+target_link_libraries(spinflex_tests PRIVATE spinflex_structure GTest::gtest_main)
+target_compile_definitions(spinflex_tests PRIVATE SPINFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_test(NAME unit COMMAND spinflex_tests)
+set_tests_properties(unit PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_environment}" TIMEOUT 600)
+
+add_executable(spinflex_mpi_tests mpi_main.cpp test_parallel.cpp)
+target_link_libraries(spinflex_mpi_tests PRIVATE spinflex_io GTest::gtest)
+add_test(NAME mpi_1rank COMMAND ${mpirun} -np 1 $<TARGET_FILE:spinflex_mpi_tests>)
+set_tests_properties(mpi_1rank PROPERTIES FIXTURES_REQUIRED meshes FIXTURES_SETUP serial_output
+                     ENVIRONMENT "${test_environment}" TIMEOUT 600)
+add_test(NAME mpi_2ranks COMMAND ${mpirun} -np 2 $<TARGET_FILE:spinflex_mpi_tests>)
+set_tests_properties(mpi_2ranks PROPERTIES FIXTURES_REQUIRED "meshes;serial_output"
+                     ENVIRONMENT "${test_environment}" TIMEOUT 600)
+
+# The command line: help, bad input, the main job on 2 ranks (on the fly and from a
+# partition file).
+add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:spinflex>
+         ${SPINFLEX_TEST_MESHES} ${SPINFLEX_TEST_OUTPUT}/cli)
+set_tests_properties(cli PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_environment}" TIMEOUT 600)

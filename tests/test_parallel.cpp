@@ -1,0 +1,218 @@
+// Distributed mesh on 1 or 2 ranks: ownership, volumes, halo exchange of cell and
+// node fields, pre-partitioned file round trip, and parallel HDF5 output compared
+// with the serial mesh and with the file a 1-rank run wrote.
+#include "core/error.hpp"
+#include "io/checkpoint.hpp"
+#include "io/field_writer.hpp"
+#include "io/hdf5_file.hpp"
+#include "io/time_history.hpp"
+#include "mesh/quality.hpp"
+#include "mesh/readers/mesh_reader.hpp"
+#include "partition/partition_file.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <numeric>
+
+using namespace spinflex;
+
+namespace {
+
+const Communicator& world() {
+    static const Communicator communicator = Communicator::world();
+    return communicator;
+}
+
+std::string output_dir() {
+    const char* dir = std::getenv("SPINFLEX_TEST_OUTPUT");
+    const std::string path = dir ? dir : "test-output";
+    std::filesystem::create_directories(path);
+    return path;
+}
+
+const char* mesh_name = "missile_coarse.msh";
+
+} // namespace
+
+TEST(DistributedMesh, EveryCellIsOwnedOnceAndVolumesAddUp) {
+    const DistributedMesh distributed = distribute_mesh(world(), test::mesh(mesh_name));
+    const Mesh& mesh = distributed.mesh;
+    std::vector<std::int64_t> owned(mesh.cell_global_ids.begin(), mesh.cell_global_ids.begin() + mesh.owned_cell_count);
+    auto all = world().all_gather(owned);
+    std::sort(all.begin(), all.end());
+    ASSERT_EQ(std::int64_t(all.size()), distributed.global_cell_count);
+    for (std::size_t i = 0; i < all.size(); ++i) ASSERT_EQ(all[i], std::int64_t(i));
+
+    const Mesh serial = read_mesh(test::mesh(mesh_name));
+    const double serial_volume = assess(serial).total_volume;
+    const double volume = world().sum(assess(mesh).total_volume);
+    EXPECT_NEAR(volume, serial_volume, 1e-12 * serial_volume);
+    // Each owned cell has the serial cell's volume, to round-off.
+    for (Index c = 0; c < mesh.owned_cell_count; ++c) {
+        const double reference = serial.cell_volume[mesh.cell_global_ids[c]];
+        ASSERT_NEAR(mesh.cell_volume[c], reference, 1e-13 * reference) << c;
+    }
+    // Boundary faces: owned ones cover every serial boundary face once, with equal areas.
+    EXPECT_EQ(world().sum((long long)mesh.boundary_face_count()), serial.boundary_face_count());
+    for (const std::string& marker : serial.marker_names) {
+        const double area = world().sum(marker_area(mesh, marker));
+        EXPECT_NEAR(area, marker_area(serial, marker), 1e-12 * area) << marker;
+    }
+    if (world().size() > 1) {
+        EXPECT_GT(distributed.cell_halo.ghost_count(), 0u);
+    }
+}
+
+TEST(DistributedMesh, HaloExchangeDeliversTheOwnersValues) {
+    const DistributedMesh distributed = distribute_mesh(world(), test::mesh(mesh_name));
+    const Mesh& mesh = distributed.mesh;
+    constexpr int components = 3;
+    std::vector<double> cells(std::size_t(mesh.cell_count()) * components, -1.0);
+    for (Index c = 0; c < mesh.owned_cell_count; ++c)
+        for (int k = 0; k < components; ++k) cells[c * components + k] = double(mesh.cell_global_ids[c]) * (k + 1);
+    distributed.cell_halo.exchange(cells, components);
+    for (Index c = 0; c < mesh.cell_count(); ++c)
+        for (int k = 0; k < components; ++k)
+            ASSERT_EQ(cells[c * components + k], double(mesh.cell_global_ids[c]) * (k + 1)) << "cell " << c;
+
+    std::vector<double> nodes(mesh.node_count(), -1.0);
+    for (Index n = 0; n < mesh.node_count(); ++n)
+        if (mesh.node_owner_rank[n] == world().rank()) nodes[n] = double(mesh.node_global_ids[n]);
+    distributed.node_halo.exchange(nodes, 1);
+    for (Index n = 0; n < mesh.node_count(); ++n) ASSERT_EQ(nodes[n], double(mesh.node_global_ids[n])) << n;
+    // Exchanges are reusable: a second one with other values works too.
+    for (double& value : cells) value = -value;
+    distributed.cell_halo.exchange(cells, components);
+    for (Index c = mesh.owned_cell_count; c < mesh.cell_count(); ++c)
+        ASSERT_EQ(cells[c * components], -double(mesh.cell_global_ids[c]));
+}
+
+TEST(PartitionFile, RoundTripEqualsOnTheFlyPartitioning) {
+    const std::string path = output_dir() + "/partition_" + std::to_string(world().size()) + ".h5";
+    if (world().is_root()) {
+        const Mesh mesh = read_mesh(test::mesh(mesh_name));
+        PartitionReport report;
+        const auto parts = partition_cells(mesh, world().size(), &report);
+        write_partition_file(path, split_mesh(mesh, parts, world().size()), report, mesh_name);
+    }
+    world().barrier();
+    const DistributedMesh from_file = read_partition_file(world(), path);
+    const DistributedMesh on_the_fly = distribute_mesh(world(), test::mesh(mesh_name));
+    const Mesh& a = from_file.mesh;
+    const Mesh& b = on_the_fly.mesh;
+    EXPECT_EQ(a.cell_global_ids, b.cell_global_ids);
+    EXPECT_EQ(a.node_global_ids, b.node_global_ids);
+    EXPECT_EQ(a.cell_nodes, b.cell_nodes);
+    EXPECT_EQ(a.face_owner, b.face_owner);
+    EXPECT_EQ(a.face_neighbour, b.face_neighbour);
+    EXPECT_EQ(a.boundary_face_global_ids, b.boundary_face_global_ids);
+    EXPECT_EQ(a.cell_volume, b.cell_volume); // bit for bit
+}
+
+TEST(PartitionFile, WrongNumberOfPartsFailsOnEveryRank) {
+    const std::string path = output_dir() + "/partition_wrong_" + std::to_string(world().size()) + ".h5";
+    if (world().is_root()) {
+        const Mesh mesh = read_mesh(test::mesh("mixed_box.msh"));
+        const int parts = world().size() + 1;
+        write_partition_file(path, split_mesh(mesh, partition_cells(mesh, parts), parts), {}, "mixed_box.msh");
+    }
+    world().barrier();
+    EXPECT_THROW(read_partition_file(world(), path), Error);
+}
+
+TEST(SolutionOutput, ParallelFileEqualsSerialMeshAndSerialRun) {
+    const DistributedMesh distributed = distribute_mesh(world(), test::mesh(mesh_name));
+    const Mesh& mesh = distributed.mesh;
+    std::vector<double> ids(mesh.cell_count());
+    for (Index c = 0; c < mesh.cell_count(); ++c) ids[c] = double(mesh.cell_global_ids[c]);
+    std::vector<double> pressure(mesh.boundary_face_count());
+    for (Index b = 0; b < mesh.boundary_face_count(); ++b) pressure[b] = double(mesh.boundary_face_global_ids[b]);
+    const std::string path = output_dir() + "/solution_" + std::to_string(world().size()) + ".h5";
+    write_solution(world(), distributed, path, {{"volume", mesh.cell_volume, 1}, {"id", ids, 1}},
+                   {{"face_id", pressure, 1}}, 0.25);
+    if (!world().is_root()) return;
+
+    const Mesh serial = read_mesh(test::mesh(mesh_name));
+    Hdf5File file(path, Hdf5Mode::read);
+    const auto volume = file.read<double>("/cells/volume");
+    const auto id = file.read<double>("/cells/id");
+    ASSERT_EQ(volume.size(), std::size_t(serial.cell_count()));
+    for (Index c = 0; c < serial.cell_count(); ++c) {
+        ASSERT_NEAR(volume[c], serial.cell_volume[c], 1e-13 * serial.cell_volume[c]);
+        ASSERT_EQ(id[c], double(c));
+    }
+    const auto nodes = file.read<double>("/mesh/nodes");
+    for (Index n = 0; n < serial.node_count(); ++n) {
+        ASSERT_EQ(nodes[3 * n], serial.nodes[n].x);
+        ASSERT_EQ(nodes[3 * n + 2], serial.nodes[n].z);
+    }
+    const auto topology = file.read<std::int64_t>("/mesh/topology");
+    std::size_t k = 0;
+    for (Index c = 0; c < serial.cell_count(); ++c) {
+        ASSERT_EQ(topology[k++], xdmf_code(serial.cell_types[c]));
+        for (Index node : serial.nodes_of_cell(c)) ASSERT_EQ(topology[k++], node);
+    }
+    ASSERT_EQ(k, topology.size());
+    const auto face_id = file.read<double>("/boundary/face_id");
+    for (std::size_t b = 0; b < face_id.size(); ++b) ASSERT_EQ(face_id[b], double(b));
+    EXPECT_TRUE(std::filesystem::exists(xdmf_path_for(path)));
+    EXPECT_EQ(file.read_double_attribute("/", "time"), 0.25);
+
+    // Same as the file of the 1-rank run (ctest runs it first, fixture hdf5_serial).
+    if (world().size() > 1) {
+        const std::string serial_path = output_dir() + "/solution_1.h5";
+        ASSERT_TRUE(std::filesystem::exists(serial_path)) << "run the 1-rank test first";
+        Hdf5File reference(serial_path, Hdf5Mode::read);
+        for (const char* name : {"/mesh/nodes", "/cells/id", "/boundary/face_id"})
+            EXPECT_EQ(file.read<double>(name), reference.read<double>(name)) << name;
+        EXPECT_EQ(file.read<std::int64_t>("/mesh/topology"), reference.read<std::int64_t>("/mesh/topology"));
+        const auto reference_volume = reference.read<double>("/cells/volume");
+        for (std::size_t c = 0; c < volume.size(); ++c)
+            ASSERT_NEAR(volume[c], reference_volume[c], 1e-13 * reference_volume[c]);
+    }
+}
+
+TEST(Checkpoint, RestoresOnEveryRankAndNeverLeavesAPartialFile) {
+    const DistributedMesh distributed = distribute_mesh(world(), test::mesh("mixed_box.msh"));
+    const Mesh& mesh = distributed.mesh;
+    std::vector<double> state(std::size_t(mesh.cell_count()) * 5);
+    for (Index c = 0; c < mesh.cell_count(); ++c)
+        for (int k = 0; k < 5; ++k) state[c * 5 + k] = std::sin(double(mesh.cell_global_ids[c]) + k);
+    const std::string path = output_dir() + "/checkpoint_" + std::to_string(world().size()) + ".h5";
+    write_checkpoint(world(), distributed, path, {{"state", state, 5}}, {42, 1.5});
+    EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+    CheckpointInfo info;
+    const auto restored = read_checkpoint(world(), distributed, path, {"state"}, info);
+    EXPECT_EQ(info.step, 42);
+    EXPECT_EQ(info.time, 1.5);
+    EXPECT_EQ(restored.at("state"), state); // owned and ghost cells, bit for bit
+}
+
+TEST(TimeHistory, AppendsRowsAndContinuesAfterReopen) {
+    if (!world().is_root()) return;
+    const std::string path = output_dir() + "/history_" + std::to_string(world().size()) + ".h5";
+    {
+        Hdf5File file(path, Hdf5Mode::create);
+        TimeHistory history(file, "/history/forces", {"time", "cn", "cm"});
+        for (int i = 0; i < 300; ++i) history.append(std::vector<double>{0.1 * i, 1.0 + i, -double(i)});
+    }
+    {
+        Hdf5File file(path, Hdf5Mode::read_write);
+        TimeHistory history(file, "/history/forces", {"time", "cn", "cm"});
+        EXPECT_EQ(history.rows(), 300u);
+        history.append(std::vector<double>{30.0, 301.0, -300.0});
+        EXPECT_THROW(history.append(std::vector<double>{1.0}), Error);
+    }
+    Hdf5File file(path, Hdf5Mode::read);
+    std::size_t columns = 0;
+    const auto rows = read_history(file, "/history/forces", columns);
+    ASSERT_EQ(columns, 3u);
+    ASSERT_EQ(rows.size(), 301u * 3);
+    EXPECT_EQ(rows[3 * 300 + 1], 301.0);
+    EXPECT_EQ(rows[3 * 150 + 2], -150.0);
+}
