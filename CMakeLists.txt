@@ -9,7 +9,6 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
-option(SPINFLEX_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
 # Every dependency names the Debian package that provides it when it is missing.
 function(spinflex_require found what package)
@@ -84,6 +83,4 @@ target_link_libraries(spinflex PRIVATE spinflex_structure)
 # --- tests
 enable_testing()
 add_subdirectory(tests)
-if(SPINFLEX_FUZZ)
-  add_subdirectory(tests/fuzz)
-endif()
+add_subdirectory(bench)

@@ -20,6 +20,21 @@ void MeshInput::add_boundary_face(Index marker, std::initializer_list<Index> fac
     boundary_face_node_offsets.push_back(Index(boundary_face_nodes.size()));
 }
 
+namespace {
+template <class T> std::size_t bytes(const std::vector<T>& v) { return v.capacity() * sizeof(T); }
+} // namespace
+
+std::size_t Mesh::memory_bytes() const {
+    std::size_t total = bytes(nodes) + bytes(cell_types) + bytes(cell_node_offsets) + bytes(cell_nodes) +
+                        bytes(cell_global_ids) + bytes(node_global_ids) + bytes(cell_owner_rank) +
+                        bytes(node_owner_rank) + bytes(face_node_offsets) + bytes(face_nodes) + bytes(face_owner) +
+                        bytes(face_neighbour) + bytes(face_marker) + bytes(face_area_vector) + bytes(face_centroid) +
+                        bytes(boundary_face_global_ids) + bytes(cell_volume) + bytes(cell_centroid) +
+                        bytes(cell_face_offsets) + bytes(cell_faces) + bytes(node_cell_offsets) + bytes(node_cells);
+    for (const std::string& name : marker_names) total += name.capacity();
+    return total;
+}
+
 Index Mesh::marker_index(const std::string& marker) const {
     auto it = std::find(marker_names.begin(), marker_names.end(), marker);
     return it == marker_names.end() ? -1 : Index(it - marker_names.begin());
@@ -48,7 +63,8 @@ std::string describe_nodes(const Mesh& mesh, const FaceKey& key) {
     for (Index node : key) {
         if (node < 0) continue;
         const GlobalIndex id = mesh.node_global_ids.empty() ? node : mesh.node_global_ids[node];
-        text += (text.empty() ? "" : " ") + std::to_string(id + 1);
+        if (!text.empty()) text += ' ';
+        text += std::to_string(id + 1);
     }
     return text;
 }

@@ -97,6 +97,8 @@ struct Mesh {
         return {cell_faces.data() + cell_face_offsets[cell],
                 std::size_t(cell_face_offsets[cell + 1] - cell_face_offsets[cell])};
     }
+    // Bytes held by all the mesh's arrays (capacity), for the memory-per-cell figure.
+    std::size_t memory_bytes() const;
     // Marker index by name, -1 when absent.
     Index marker_index(const std::string& marker) const;
 };

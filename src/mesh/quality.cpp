@@ -72,7 +72,7 @@ MeshQuality assess(const Mesh& mesh) {
         aspect_sum += aspect;
     }
     q.mean_aspect_ratio = cells > 0 ? aspect_sum / cells : 0.0;
-    double angle_sum = 0.0;
+    double angle_sum = 0.0, skew_sum = 0.0;
     for (Index f = 0; f < mesh.interior_face_count; ++f) {
         ++q.interior_faces;
         const Vec3 d = mesh.cell_centroid[mesh.face_neighbour[f]] - mesh.cell_centroid[mesh.face_owner[f]];
@@ -81,8 +81,14 @@ MeshQuality assess(const Mesh& mesh) {
         const double angle = std::acos(cosine);
         q.max_non_orthogonality = std::max(q.max_non_orthogonality, angle);
         angle_sum += angle;
+        const Vec3& owner = mesh.cell_centroid[mesh.face_owner[f]];
+        const double along = dot(s, mesh.face_centroid[f] - owner) / dot(s, d);
+        const double skewness = norm(mesh.face_centroid[f] - (owner + d * along)) / norm(d);
+        q.max_skewness = std::max(q.max_skewness, skewness);
+        skew_sum += skewness;
     }
     q.mean_non_orthogonality = q.interior_faces > 0 ? angle_sum / q.interior_faces : 0.0;
+    q.mean_skewness = q.interior_faces > 0 ? skew_sum / q.interior_faces : 0.0;
     q.markers.resize(mesh.marker_names.size());
     for (std::size_t m = 0; m < mesh.marker_names.size(); ++m) q.markers[m].name = mesh.marker_names[m];
     for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
@@ -119,6 +125,7 @@ std::string format_quality(const MeshQuality& q) {
         q.max_closure_error < 1e-12 ? "ok" : "FAILED");
     add("non-orthogonality max %.1f deg, mean %.1f deg\n", q.max_non_orthogonality * 180.0 / constants::pi,
         q.mean_non_orthogonality * 180.0 / constants::pi);
+    add("face skewness    max %.2f, mean %.3f\n", q.max_skewness, q.mean_skewness);
     add("aspect ratio     max %.1f, mean %.2f\n", q.max_aspect_ratio, q.mean_aspect_ratio);
     return out;
 }

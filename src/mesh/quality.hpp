@@ -28,6 +28,9 @@ struct MeshQuality {
     double max_closure_error = 0.0;
     // angle (rad) between a face normal and the line joining the two cell centroids
     double max_non_orthogonality = 0.0, mean_non_orthogonality = 0.0;
+    // face skewness: distance from the face centroid to where the line joining the two
+    // cell centroids crosses the face plane, over the centroid distance
+    double max_skewness = 0.0, mean_skewness = 0.0;
     // longest over shortest edge of a cell
     double max_aspect_ratio = 0.0, mean_aspect_ratio = 0.0;
 };

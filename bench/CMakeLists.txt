@@ -1,0 +1,3 @@
+# Benchmarks (not tests): scripts/bench-mesh.sh runs them and prints the figures.
+add_executable(bench_mesh bench_mesh.cpp)
+target_link_libraries(bench_mesh PRIVATE spinflex_partition)
