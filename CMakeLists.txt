@@ -42,7 +42,7 @@ spinflex_require(CLI11_FOUND "CLI11" libcli11-dev)
 find_package(GTest QUIET)
 spinflex_require(GTest_FOUND "GoogleTest" "libgtest-dev googletest")
 
-# --- libraries, in dependency order: core -> mesh -> parallel/partition -> io -> structure
+# --- libraries, in dependency order: core -> mesh -> parallel/partition -> io -> motion, structure
 add_library(spinflex_core STATIC src/core/error.cpp src/core/yaml_config.cpp)
 target_include_directories(spinflex_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(spinflex_core PUBLIC yaml-cpp)
@@ -68,6 +68,10 @@ add_library(spinflex_io STATIC src/io/field_writer.cpp src/io/xdmf_writer.cpp
   src/io/time_history.cpp src/io/checkpoint.cpp)
 target_link_libraries(spinflex_io PUBLIC spinflex_partition)
 
+add_library(spinflex_motion STATIC src/motion/rigid_motion.cpp src/motion/rbf_basis.cpp src/motion/point_grid.cpp
+  src/motion/rbf_interpolation.cpp src/motion/mesh_motion.cpp)
+target_link_libraries(spinflex_motion PUBLIC spinflex_io Eigen3::Eigen)
+
 add_library(spinflex_structure STATIC
   src/structure/beam_model.cpp src/structure/modal_model.cpp src/structure/spinning_terms.cpp
   src/structure/state_space.cpp src/structure/hlm_integrator.cpp src/structure/exact_integrator.cpp
@@ -78,7 +82,7 @@ target_link_libraries(spinflex_structure PUBLIC spinflex_io Eigen3::Eigen yaml-c
 add_executable(spinflex src/app/main.cpp src/app/command_info.cpp src/app/command_partition.cpp
   src/app/command_run.cpp src/app/command_modes.cpp)
 target_include_directories(spinflex PRIVATE ${CLI11_INCLUDE_DIR})
-target_link_libraries(spinflex PRIVATE spinflex_structure)
+target_link_libraries(spinflex PRIVATE spinflex_structure spinflex_motion)
 
 # --- tests
 enable_testing()

@@ -1,0 +1,101 @@
+// Mesh motion of a rank's part of the mesh: the object the time loop calls once per
+// physical step. It combines the rigid motion (spin, attitude, translation) with the RBF
+// morphing of the elastic wall displacement given in the body frame:
+//   x(t) = T_BI(t) (x0 + d(x0, t) - r_cg0) + r_cg0 + r_cg(t),
+// with d exact on the wall nodes, RBF-interpolated and blended smoothly to zero between
+// blend_inner and blend_outer (distance to the wall) and towards the static boundaries
+// (smoothstep of d_static / (d_wall + d_static)) in the volume, zero on static
+// markers (far field) and without its normal component on sliding markers (a symmetry
+// plane, assumed planar). Support points come from every rank's wall nodes (gathered),
+// the selection runs identically on every rank, and each rank evaluates its own nodes,
+// so owned and halo nodes are bit-identical everywhere. After each update the mesh
+// geometry is recomputed and checked; an invalid cell calls on_invalid_mesh (for a
+// checkpoint) and throws InvalidMeshError naming the worst cell and its location.
+#pragma once
+
+#include "core/error.hpp"
+#include "motion/rbf_interpolation.hpp"
+#include "motion/rigid_motion.hpp"
+#include "partition/distributed_mesh.hpp"
+
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace spinflex {
+
+struct MeshMotionSettings {
+    RbfSettings rbf;
+    std::string wall_marker = "wall"; // also covers wall_* markers
+    std::vector<std::string> static_markers{"farfield"};
+    std::vector<std::string> sliding_markers{"symmetry"};
+    double blend_inner_m = -1.0; // < 0: 0.5 x support radius
+    double blend_outer_m = -1.0; // < 0: support radius
+    Vec3 centre_of_mass_m;       // r_cg0, body frame = inertial frame at t = 0
+    RigidMotion rigid;           // empty: no rigid motion
+    double min_volume_ratio = 0.0; // a cell below this fraction of its initial volume is invalid
+};
+
+struct MotionReport {
+    int support_points = 0, levels = 0, selection_iterations = 0;
+    bool reselected = false;
+    double max_wall_error = 0.0;     // relative to max |d|
+    double seconds_selection = 0.0, seconds_solve = 0.0, seconds_evaluation = 0.0, seconds_geometry = 0.0;
+    double min_volume_m3 = 0.0, min_volume_ratio = 0.0;
+    GlobalIndex worst_cell = -1;
+    Vec3 worst_location;
+};
+
+class InvalidMeshError : public Error {
+  public:
+    InvalidMeshError(const std::string& message, MotionReport report) : Error(message), report_(report) {}
+    const MotionReport& report() const { return report_; }
+
+  private:
+    MotionReport report_;
+};
+
+class MeshMotion {
+  public:
+    MeshMotion(const Communicator& communicator, DistributedMesh& mesh, MeshMotionSettings settings);
+
+    // Local indices of this rank's wall nodes, in the order update() expects.
+    const std::vector<Index>& wall_nodes() const { return wall_nodes_; }
+    const std::vector<Vec3>& initial_positions() const { return initial_; }
+    // Moves the mesh to time t with the given body-frame wall displacements. Collective.
+    MotionReport update(double time_s, std::span<const Vec3> wall_displacements);
+    // Node velocities (inertial frame) of the last update, m/s.
+    const std::vector<Vec3>& node_velocities() const { return velocities_; }
+    const std::vector<Vec3>& node_displacements() const { return displacements_; } // body frame, d(x0, t)
+
+    std::function<void(const MotionReport&)> on_invalid_mesh;
+
+  private:
+    void gather_wall_points();
+    std::vector<Vec3> gather_wall_displacements(std::span<const Vec3> local) const;
+    void check_quality(MotionReport& report);
+
+    const Communicator& communicator_;
+    DistributedMesh& distributed_;
+    MeshMotionSettings settings_;
+    std::vector<Vec3> initial_;
+    std::vector<double> initial_volume_;
+    std::vector<Index> wall_nodes_;
+    std::vector<int> wall_global_index_;      // per local wall node: index in the global wall set
+    std::vector<int> node_wall_index_;        // per local node: global wall index or -1
+    std::vector<char> static_node_;
+    std::vector<Vec3> sliding_normal_;        // per local node: unit normal, zero if not sliding
+    std::vector<double> blend_;               // per local node
+    std::vector<double> wall_distance_;       // per local node, during set-up
+    std::vector<int> contributed_;            // local wall slots this rank sends, in gather order
+    std::vector<int> gather_order_;           // gathered slot -> global wall index
+    int global_wall_count_ = 0;
+    std::unique_ptr<RbfInterpolation> rbf_;
+    std::vector<Vec3> displacements_, previous_displacements_, velocities_;
+    double previous_time_ = 0.0;
+    bool first_update_ = true;
+};
+
+} // namespace spinflex
