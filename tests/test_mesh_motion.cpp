@@ -6,6 +6,7 @@
 #include "mesh/readers/mesh_reader.hpp"
 #include "motion/mesh_motion.hpp"
 #include "structure/structure_config.hpp"
+#include "mpi_test_support.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -16,20 +17,10 @@
 #include <filesystem>
 
 using namespace spinflex;
+using spinflex::test::output_dir;
+using spinflex::test::world;
 
 namespace {
-
-const Communicator& world() {
-    static const Communicator communicator = Communicator::world();
-    return communicator;
-}
-
-std::string output_dir() {
-    const char* dir = std::getenv("SPINFLEX_TEST_OUTPUT");
-    const std::string path = dir ? dir : "test-output";
-    std::filesystem::create_directories(path);
-    return path;
-}
 
 std::string case_file(const std::string& name) { return std::string(SPINFLEX_SOURCE_DIR) + "/cases/" + name; }
 

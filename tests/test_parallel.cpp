@@ -9,6 +9,7 @@
 #include "mesh/quality.hpp"
 #include "mesh/readers/mesh_reader.hpp"
 #include "partition/partition_file.hpp"
+#include "mpi_test_support.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -20,20 +21,10 @@
 #include <numeric>
 
 using namespace spinflex;
+using spinflex::test::output_dir;
+using spinflex::test::world;
 
 namespace {
-
-const Communicator& world() {
-    static const Communicator communicator = Communicator::world();
-    return communicator;
-}
-
-std::string output_dir() {
-    const char* dir = std::getenv("SPINFLEX_TEST_OUTPUT");
-    const std::string path = dir ? dir : "test-output";
-    std::filesystem::create_directories(path);
-    return path;
-}
 
 const char* mesh_name = "missile_coarse.msh";
 
