@@ -18,7 +18,9 @@ using namespace spinflex;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+double seconds_since(Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
 double peak_rss_mb() {
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
@@ -53,16 +55,17 @@ int main(int argc, char** argv) {
                 best_read = std::min(best_read, read);
                 best_build = std::min(best_build, seconds_since(start));
             }
-            std::printf("mesh %s: %d cells, %d nodes, %d faces\n", path.c_str(), mesh.cell_count(), mesh.node_count(),
-                        mesh.face_count());
-            std::printf("read %.3f s + build %.3f s = %.3f s (best of %d); mesh data %.0f bytes/cell; peak RSS %.0f MB\n",
+            std::printf("mesh %s: %d cells, %d nodes, %d faces\n", path.c_str(), mesh.cell_count(),
+                        mesh.node_count(), mesh.face_count());
+            std::printf("read %.3f s + build %.3f s = %.3f s (best of %d); mesh data %.0f "
+                        "bytes/cell; peak RSS %.0f MB\n",
                         best_read, best_build, best_read + best_build, repeat,
                         double(mesh.memory_bytes()) / mesh.cell_count(), peak_rss_mb());
             for (int parts : {2, 8, 32}) {
                 PartitionReport report;
                 partition_cells(mesh, parts, &report);
-                std::printf("METIS %2d parts: %.3f s, edge cut %lld, imbalance %.3f\n", parts, report.seconds,
-                            report.edge_cut, report.load_imbalance);
+                std::printf("METIS %2d parts: %.3f s, edge cut %lld, imbalance %.3f\n", parts,
+                            report.seconds, report.edge_cut, report.load_imbalance);
             }
             return 0;
         }
@@ -73,13 +76,15 @@ int main(int argc, char** argv) {
         const int calls = 200;
         world.barrier();
         const auto start = Clock::now();
-        for (int i = 0; i < calls; ++i) distributed.cell_halo.exchange(field, 5);
+        for (int i = 0; i < calls; ++i)
+            distributed.cell_halo.exchange(field, 5);
         world.barrier();
         const double per_call = seconds_since(start) / calls;
         const long long ghosts = world.sum((long long)distributed.cell_halo.ghost_count());
         if (world.is_root())
-            std::printf("halo exchange on %d ranks: %lld ghost cells, 5 components: %.1f us per call\n", world.size(),
-                        ghosts, per_call * 1e6);
+            std::printf(
+                "halo exchange on %d ranks: %lld ghost cells, 5 components: %.1f us per call\n",
+                world.size(), ghosts, per_call * 1e6);
     } catch (const std::exception& error) {
         abort_job(error.what());
     }

@@ -13,7 +13,8 @@ void append_cell(PartData& data, const Mesh& mesh, Index cell, int owner) {
     data.cell_global_ids.push_back(cell);
     data.cell_owners.push_back(owner);
     data.cell_types.push_back(std::uint8_t(mesh.cell_types[cell]));
-    for (Index node : mesh.nodes_of_cell(cell)) data.cell_nodes.push_back(node);
+    for (Index node : mesh.nodes_of_cell(cell))
+        data.cell_nodes.push_back(node);
     data.cell_node_offsets.push_back(std::int32_t(data.cell_nodes.size()));
 }
 
@@ -21,7 +22,8 @@ void append_cell(PartData& data, const Mesh& mesh, Index cell, int owner) {
 
 std::vector<PartData> split_mesh(const Mesh& mesh, const std::vector<int>& cell_part, int parts) {
     std::vector<std::vector<Index>> owned(parts), ghosts(parts);
-    for (Index c = 0; c < mesh.cell_count(); ++c) owned[cell_part[c]].push_back(c);
+    for (Index c = 0; c < mesh.cell_count(); ++c)
+        owned[cell_part[c]].push_back(c);
     for (Index f = 0; f < mesh.interior_face_count; ++f) {
         const Index a = mesh.face_owner[f], b = mesh.face_neighbour[f];
         if (cell_part[a] == cell_part[b]) continue;
@@ -30,7 +32,8 @@ std::vector<PartData> split_mesh(const Mesh& mesh, const std::vector<int>& cell_
     }
     // A node belongs to the part of the lowest-numbered cell that uses it.
     std::vector<int> node_owner(mesh.node_count());
-    for (Index n = 0; n < mesh.node_count(); ++n) node_owner[n] = cell_part[mesh.node_cells[mesh.node_cell_offsets[n]]];
+    for (Index n = 0; n < mesh.node_count(); ++n)
+        node_owner[n] = cell_part[mesh.node_cells[mesh.node_cell_offsets[n]]];
 
     std::vector<PartData> result(parts);
     for (int p = 0; p < parts; ++p) {
@@ -46,9 +49,11 @@ std::vector<PartData> split_mesh(const Mesh& mesh, const std::vector<int>& cell_
         auto& ghost = ghosts[p];
         std::sort(ghost.begin(), ghost.end());
         ghost.erase(std::unique(ghost.begin(), ghost.end()), ghost.end());
-        for (Index c : owned[p]) append_cell(data, mesh, c, p);
+        for (Index c : owned[p])
+            append_cell(data, mesh, c, p);
         data.owned_cell_count = std::int32_t(owned[p].size());
-        for (Index c : ghost) append_cell(data, mesh, c, cell_part[c]);
+        for (Index c : ghost)
+            append_cell(data, mesh, c, cell_part[c]);
         std::vector<std::int64_t> nodes(data.cell_nodes);
         std::sort(nodes.begin(), nodes.end());
         nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
@@ -61,8 +66,10 @@ std::vector<PartData> split_mesh(const Mesh& mesh, const std::vector<int>& cell_
         for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
             if (cell_part[mesh.face_owner[f]] != p) continue;
             data.boundary_face_global_ids.push_back(f - mesh.interior_face_count);
-            for (Index node : mesh.nodes_of_face(f)) data.boundary_face_nodes.push_back(node);
-            data.boundary_face_node_offsets.push_back(std::int32_t(data.boundary_face_nodes.size()));
+            for (Index node : mesh.nodes_of_face(f))
+                data.boundary_face_nodes.push_back(node);
+            data.boundary_face_node_offsets.push_back(
+                std::int32_t(data.boundary_face_nodes.size()));
             data.boundary_face_markers.push_back(mesh.face_marker[f]);
         }
     }
@@ -80,16 +87,19 @@ DistributedMesh make_distributed_mesh(const Communicator& communicator, const Pa
     Mesh& mesh = result.mesh;
     std::unordered_map<std::int64_t, Index> local_node;
     local_node.reserve(part.node_global_ids.size());
-    for (std::size_t n = 0; n < part.node_global_ids.size(); ++n) local_node.emplace(part.node_global_ids[n], Index(n));
+    for (std::size_t n = 0; n < part.node_global_ids.size(); ++n)
+        local_node.emplace(part.node_global_ids[n], Index(n));
     auto to_local = [&](std::int64_t global) {
         const auto it = local_node.find(global);
-        if (it == local_node.end()) throw Error(source + ": part " + std::to_string(part.part) +
-                                                " uses node " + std::to_string(global) + " that it does not hold");
+        if (it == local_node.end())
+            throw Error(source + ": part " + std::to_string(part.part) + " uses node " +
+                        std::to_string(global) + " that it does not hold");
         return it->second;
     };
     mesh.nodes.resize(part.node_global_ids.size());
     for (std::size_t n = 0; n < mesh.nodes.size(); ++n)
-        mesh.nodes[n] = {part.node_coordinates[3 * n], part.node_coordinates[3 * n + 1], part.node_coordinates[3 * n + 2]};
+        mesh.nodes[n] = {part.node_coordinates[3 * n], part.node_coordinates[3 * n + 1],
+                         part.node_coordinates[3 * n + 2]};
     mesh.node_global_ids = part.node_global_ids;
     mesh.node_owner_rank.assign(part.node_owners.begin(), part.node_owners.end());
     for (std::uint8_t type : part.cell_types) {
@@ -98,15 +108,19 @@ DistributedMesh make_distributed_mesh(const Communicator& communicator, const Pa
     }
     mesh.cell_node_offsets = part.cell_node_offsets;
     mesh.cell_nodes.resize(part.cell_nodes.size());
-    for (std::size_t k = 0; k < part.cell_nodes.size(); ++k) mesh.cell_nodes[k] = to_local(part.cell_nodes[k]);
+    for (std::size_t k = 0; k < part.cell_nodes.size(); ++k)
+        mesh.cell_nodes[k] = to_local(part.cell_nodes[k]);
     mesh.cell_global_ids = part.cell_global_ids;
     mesh.cell_owner_rank.assign(part.cell_owners.begin(), part.cell_owners.end());
     mesh.owned_cell_count = part.owned_cell_count;
     mesh.marker_names = part.marker_names;
     std::vector<Index> face_nodes(part.boundary_face_nodes.size());
-    for (std::size_t k = 0; k < face_nodes.size(); ++k) face_nodes[k] = to_local(part.boundary_face_nodes[k]);
-    build_connectivity(mesh, part.boundary_face_node_offsets, face_nodes, part.boundary_face_markers, source);
-    for (GlobalIndex& id : mesh.boundary_face_global_ids) id = part.boundary_face_global_ids[id];
+    for (std::size_t k = 0; k < face_nodes.size(); ++k)
+        face_nodes[k] = to_local(part.boundary_face_nodes[k]);
+    build_connectivity(mesh, part.boundary_face_node_offsets, face_nodes,
+                       part.boundary_face_markers, source);
+    for (GlobalIndex& id : mesh.boundary_face_global_ids)
+        id = part.boundary_face_global_ids[id];
     result.cell_halo = HaloExchange(communicator, mesh.cell_global_ids, mesh.cell_owner_rank);
     result.node_halo = HaloExchange(communicator, mesh.node_global_ids, mesh.node_owner_rank);
     return result;
@@ -131,7 +145,8 @@ void send_part(const Communicator& c, const PartData& d, int to) {
     c.send(d.boundary_face_nodes, to, 12);
     c.send(d.boundary_face_markers, to, 13);
     std::vector<char> names;
-    for (const std::string& name : d.marker_names) names.insert(names.end(), name.c_str(), name.c_str() + name.size() + 1);
+    for (const std::string& name : d.marker_names)
+        names.insert(names.end(), name.c_str(), name.c_str() + name.size() + 1);
     c.send(names, to, 14);
 }
 
@@ -175,7 +190,8 @@ DistributedMesh distribute_mesh(const Communicator& communicator, const std::str
     if (communicator.is_root()) {
         try {
             const Mesh mesh = read_mesh(path);
-            const std::vector<int> cell_part = partition_cells(mesh, communicator.size(), &local_report);
+            const std::vector<int> cell_part =
+                partition_cells(mesh, communicator.size(), &local_report);
             parts = split_mesh(mesh, cell_part, communicator.size());
         } catch (const std::exception& error) {
             failure = error.what();
@@ -185,7 +201,8 @@ DistributedMesh distribute_mesh(const Communicator& communicator, const std::str
     if (!failure.empty()) throw CollectiveError(failure);
     PartData mine;
     if (communicator.is_root()) {
-        for (int r = 1; r < communicator.size(); ++r) send_part(communicator, parts[r], r);
+        for (int r = 1; r < communicator.size(); ++r)
+            send_part(communicator, parts[r], r);
         mine = std::move(parts[0]);
         parts.clear();
     } else {

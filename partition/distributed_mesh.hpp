@@ -32,7 +32,7 @@ struct PartData {
     std::vector<std::int32_t> cell_owners;
     std::vector<std::uint8_t> cell_types;
     std::vector<std::int32_t> cell_node_offsets;
-    std::vector<std::int64_t> cell_nodes; // global node ids
+    std::vector<std::int64_t> cell_nodes;      // global node ids
     std::vector<std::int64_t> node_global_ids; // ascending
     std::vector<std::int32_t> node_owners;
     std::vector<double> node_coordinates; // x, y, z per node

@@ -13,8 +13,9 @@ std::vector<int> partition_cells(const Mesh& mesh, int parts, PartitionReport* r
     const auto start = std::chrono::steady_clock::now();
     const Index cells = mesh.cell_count();
     if (parts < 1) throw Error("number of parts must be at least 1");
-    if (parts > cells) throw Error("cannot split " + std::to_string(cells) + " cells into " +
-                                   std::to_string(parts) + " parts");
+    if (parts > cells)
+        throw Error("cannot split " + std::to_string(cells) + " cells into " +
+                    std::to_string(parts) + " parts");
     std::vector<int> part(cells, 0);
     if (parts > 1) {
         std::vector<idx_t> offsets(cells + 1, 0), adjacency;
@@ -22,7 +23,8 @@ std::vector<int> partition_cells(const Mesh& mesh, int parts, PartitionReport* r
             ++offsets[mesh.face_owner[f] + 1];
             ++offsets[mesh.face_neighbour[f] + 1];
         }
-        for (Index c = 0; c < cells; ++c) offsets[c + 1] += offsets[c];
+        for (Index c = 0; c < cells; ++c)
+            offsets[c + 1] += offsets[c];
         adjacency.resize(offsets[cells]);
         std::vector<idx_t> fill(offsets.begin(), offsets.end() - 1);
         for (Index f = 0; f < mesh.interior_face_count; ++f) {
@@ -35,10 +37,11 @@ std::vector<int> partition_cells(const Mesh& mesh, int parts, PartitionReport* r
         options[METIS_OPTION_SEED] = 20190101;
         options[METIS_OPTION_NUMBERING] = 0;
         std::vector<idx_t> result(cells);
-        const int status = METIS_PartGraphKway(&vertices, &constraints, offsets.data(), adjacency.data(),
-                                               nullptr, nullptr, nullptr, &nparts, nullptr, nullptr, options,
-                                               &cut, result.data());
-        if (status != METIS_OK) throw Error("METIS_PartGraphKway failed (status " + std::to_string(status) + ")");
+        const int status = METIS_PartGraphKway(&vertices, &constraints, offsets.data(),
+                                               adjacency.data(), nullptr, nullptr, nullptr, &nparts,
+                                               nullptr, nullptr, options, &cut, result.data());
+        if (status != METIS_OK)
+            throw Error("METIS_PartGraphKway failed (status " + std::to_string(status) + ")");
         std::copy(result.begin(), result.end(), part.begin());
     }
     if (report) {
@@ -47,9 +50,12 @@ std::vector<int> partition_cells(const Mesh& mesh, int parts, PartitionReport* r
         for (Index f = 0; f < mesh.interior_face_count; ++f)
             report->edge_cut += part[mesh.face_owner[f]] != part[mesh.face_neighbour[f]];
         std::vector<long long> sizes(parts, 0);
-        for (int p : part) ++sizes[p];
-        report->load_imbalance = double(*std::max_element(sizes.begin(), sizes.end())) * parts / cells;
-        report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        for (int p : part)
+            ++sizes[p];
+        report->load_imbalance =
+            double(*std::max_element(sizes.begin(), sizes.end())) * parts / cells;
+        report->seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
     return part;
 }

@@ -9,8 +9,8 @@ namespace spinflex {
 
 struct PartitionReport {
     int parts = 1;
-    long long edge_cut = 0;       // interior faces between parts
-    double load_imbalance = 1.0;  // largest part / mean part size
+    long long edge_cut = 0;      // interior faces between parts
+    double load_imbalance = 1.0; // largest part / mean part size
     double seconds = 0.0;
 };
 

@@ -29,7 +29,8 @@ void write_partition_file(const std::string& path, const std::vector<PartData>& 
         file.create_group(g);
         file.write_attribute(g, "global_cell_count", (long long)d.global_cell_count);
         file.write_attribute(g, "global_node_count", (long long)d.global_node_count);
-        file.write_attribute(g, "global_boundary_face_count", (long long)d.global_boundary_face_count);
+        file.write_attribute(g, "global_boundary_face_count",
+                             (long long)d.global_boundary_face_count);
         file.write_attribute(g, "owned_cell_count", (long long)d.owned_cell_count);
         file.write<std::int64_t>(g + "/cell_global_ids", d.cell_global_ids);
         file.write<std::int32_t>(g + "/cell_owners", d.cell_owners);
@@ -79,8 +80,10 @@ PartData read_partition(const std::string& path, int part) {
     d.boundary_face_markers = file.read<std::int32_t>(g + "/boundary_face_markers");
     d.marker_names = file.read_strings(g + "/marker_names");
     const std::size_t cells = d.cell_global_ids.size();
-    if (d.cell_owners.size() != cells || d.cell_types.size() != cells || d.cell_node_offsets.size() != cells + 1 ||
-        d.node_coordinates.size() != 3 * d.node_global_ids.size() || d.cell_node_offsets.back() != std::int32_t(d.cell_nodes.size()))
+    if (d.cell_owners.size() != cells || d.cell_types.size() != cells ||
+        d.cell_node_offsets.size() != cells + 1 ||
+        d.node_coordinates.size() != 3 * d.node_global_ids.size() ||
+        d.cell_node_offsets.back() != std::int32_t(d.cell_nodes.size()))
         throw Error(path + ": part " + std::to_string(part) + " has inconsistent array sizes");
     return d;
 }
@@ -91,8 +94,9 @@ DistributedMesh read_partition_file(const Communicator& communicator, const std:
     try {
         const int parts = partition_file_part_count(path);
         if (parts != communicator.size())
-            throw Error(path + ": the file has " + std::to_string(parts) + " parts but the job runs on " +
-                        std::to_string(communicator.size()) + " ranks (re-run `spinflex partition --parts " +
+            throw Error(path + ": the file has " + std::to_string(parts) +
+                        " parts but the job runs on " + std::to_string(communicator.size()) +
+                        " ranks (re-run `spinflex partition --parts " +
                         std::to_string(communicator.size()) + "`)");
         part = read_partition(path, communicator.rank());
     } catch (const std::exception& error) {
@@ -102,7 +106,8 @@ DistributedMesh read_partition_file(const Communicator& communicator, const std:
     if (communicator.any(!failure.empty())) {
         std::vector<char> message(failure.begin(), failure.end());
         const auto all = communicator.all_gather(message);
-        throw CollectiveError(all.empty() ? "reading the partition file failed" : std::string(all.begin(), all.end()));
+        throw CollectiveError(all.empty() ? "reading the partition file failed"
+                                          : std::string(all.begin(), all.end()));
     }
     return make_distributed_mesh(communicator, part, path);
 }

@@ -22,7 +22,9 @@ BeamDefinition uniform_beam() {
     return beam;
 }
 
-std::string case_file(const std::string& name) { return std::string(SPINFLEX_SOURCE_DIR) + "/cases/" + name; }
+std::string case_file(const std::string& name) {
+    return std::string(SPINFLEX_SOURCE_DIR) + "/cases/" + name;
+}
 
 } // namespace
 
@@ -33,13 +35,15 @@ TEST(BeamModel, UniformFreeFreeFrequenciesMatchTheExactSolution) {
     const double L = beam.length_m;
     for (int n = 0; n < 4; ++n) {
         const double exact = beta_L[n] * beta_L[n] *
-                             std::sqrt(beam.bending_stiffness_N_m2 / (beam.mass_per_length_kg_per_m * std::pow(L, 4)));
+                             std::sqrt(beam.bending_stiffness_N_m2 /
+                                       (beam.mass_per_length_kg_per_m * std::pow(L, 4)));
         EXPECT_NEAR(modes.frequencies_rad_per_s[n] / exact, 1.0, 1e-3) << "mode " << n + 1;
     }
     // The case README quotes the bare beam: 19.93, 54.94, 107.70, 178.03 Hz.
     const double quoted[] = {19.93, 54.94, 107.70, 178.03};
     for (int n = 0; n < 4; ++n)
-        EXPECT_NEAR(modes.frequencies_rad_per_s[n] / (2 * constants::pi), quoted[n], 1e-3 * quoted[n]);
+        EXPECT_NEAR(modes.frequencies_rad_per_s[n] / (2 * constants::pi), quoted[n],
+                    1e-3 * quoted[n]);
 }
 
 TEST(BeamModel, ModesAreMassNormalizedAndSatisfyTheMeanAxesConditions) {
@@ -118,7 +122,9 @@ TEST(BeamModel, MissileCaseFirstFrequencyAndModeOrder) {
     const StructureCase missile = read_structure_config(case_file("missile/structure.yaml"));
     ASSERT_EQ(missile.modal.mode_count(), 8);
     EXPECT_NEAR(missile.modal.frequencies_rad_per_s[0] / (2 * constants::pi), 19.93, 0.01);
-    for (int j = 1; j < 8; ++j) EXPECT_GE(missile.modal.frequencies_rad_per_s[j], missile.modal.frequencies_rad_per_s[j - 1]);
+    for (int j = 1; j < 8; ++j)
+        EXPECT_GE(missile.modal.frequencies_rad_per_s[j],
+                  missile.modal.frequencies_rad_per_s[j - 1]);
     EXPECT_DOUBLE_EQ(missile.spin_rate_rad_per_s, 31.3);
     // Mass-normalized: eta1 = 1 is a nose deflection of roughly 0.12 m (case README).
     EXPECT_NEAR(missile.beam->planar().deflections(0, 0), 0.12, 0.03);

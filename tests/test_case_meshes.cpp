@@ -32,7 +32,8 @@ TEST(MissileMesh, CoarseLevelIsValidAndMatchesTheGeometry) {
     const double radius = 0.1, length = 4.74, nose = 0.7;
     const double ogive = (radius * radius + nose * nose) / (2 * radius);
     // Tangent ogive surface: 2 pi [rho L + (R - rho) rho asin(L / rho)].
-    const double nose_area = 2 * pi * (ogive * nose + (radius - ogive) * ogive * std::asin(nose / ogive));
+    const double nose_area =
+        2 * pi * (ogive * nose + (radius - ogive) * ogive * std::asin(nose / ogive));
     const double body_area = nose_area + 2 * pi * radius * (length - nose) + pi * radius * radius;
     // Fin roots cover about 0.8 x chord x thickness of the body each.
     const double fin_roots = 4 * 0.8 * (0.2 * 0.006 + 0.4 * 0.008);
@@ -67,6 +68,7 @@ TEST(AgardMesh, CoarseLevelIsValidAndMatchesTheGeometry) {
     const double root_section = 0.68 * 0.04 * root * root;
     EXPECT_NEAR(marker_area(mesh, "symmetry"), face - root_section, 0.05 * root_section);
     const double y_extent = span + far;
-    const double far_area = face + 2 * (tip_le + tip + 2 * far) * y_extent + 2 * (2 * far) * y_extent;
+    const double far_area =
+        face + 2 * (tip_le + tip + 2 * far) * y_extent + 2 * (2 * far) * y_extent;
     EXPECT_NEAR(marker_area(mesh, "farfield"), far_area, 1e-9 * far_area);
 }

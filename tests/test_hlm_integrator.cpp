@@ -35,8 +35,8 @@ AngularMotion spin(double rate) {
 }
 
 // "Aerodynamic" force: feedback on the state (so the predictor matters) plus forcing.
-const Eigen::Matrix<double, 2, 4> feedback = (Eigen::Matrix<double, 2, 4>() << 0.6, -0.3, 0.1, 0.0,
-                                              0.2, 0.4, 0.0, 0.15).finished();
+const Eigen::Matrix<double, 2, 4> feedback =
+    (Eigen::Matrix<double, 2, 4>() << 0.6, -0.3, 0.1, 0.0, 0.2, 0.4, 0.0, 0.15).finished();
 const Eigen::Vector2d forcing(1.0, -0.5);
 constexpr double forcing_frequency = 2.1; // rad/s
 
@@ -46,7 +46,8 @@ Eigen::VectorXd force(const Eigen::VectorXd& x, double t) {
 
 // Exact solution: the feedback goes into A, the sinusoidal forcing into two oscillator
 // states [s; c] of an augmented linear system.
-Eigen::VectorXd exact_solution(const AeroelasticEquations& equations, const Eigen::VectorXd& x0, double T) {
+Eigen::VectorXd exact_solution(const AeroelasticEquations& equations, const Eigen::VectorXd& x0,
+                               double T) {
     const Eigen::MatrixXd A = equations.A() - equations.B() * feedback;
     Eigen::MatrixXd M = Eigen::MatrixXd::Zero(6, 6);
     M.topLeftCorner(4, 4) = A;
@@ -59,7 +60,8 @@ Eigen::VectorXd exact_solution(const AeroelasticEquations& equations, const Eige
     return ((M * T).exp() * z).head(4);
 }
 
-Eigen::VectorXd integrate(AeroelasticEquations equations, const Eigen::VectorXd& x0, double dt, int steps) {
+Eigen::VectorXd integrate(AeroelasticEquations equations, const Eigen::VectorXd& x0, double dt,
+                          int steps) {
     HlmIntegrator hlm(std::move(equations), dt, x0, force(x0, 0.0));
     for (int n = 0; n < steps; ++n) {
         const Eigen::VectorXd predicted = hlm.predict();
@@ -116,13 +118,16 @@ TEST(HlmIntegrator, ExactIntegratorIsExactForLinearInput) {
     AeroelasticEquations equations(two_mode_model(0.1));
     const Eigen::Vector4d x0(0.1, 0.2, -0.3, 0.0);
     const Eigen::Vector2d u0(1.0, 0.0), u1(0.0, 2.0), um = 0.5 * (u0 + u1);
-    const Eigen::VectorXd once = exact_step_linear_input(equations.A(), equations.B(), x0, u0, u1, 0.4);
-    const Eigen::VectorXd half = exact_step_linear_input(equations.A(), equations.B(), x0, u0, um, 0.2);
-    const Eigen::VectorXd twice = exact_step_linear_input(equations.A(), equations.B(), half, um, u1, 0.2);
+    const Eigen::VectorXd once =
+        exact_step_linear_input(equations.A(), equations.B(), x0, u0, u1, 0.4);
+    const Eigen::VectorXd half =
+        exact_step_linear_input(equations.A(), equations.B(), x0, u0, um, 0.2);
+    const Eigen::VectorXd twice =
+        exact_step_linear_input(equations.A(), equations.B(), half, um, u1, 0.2);
     EXPECT_LT((once - twice).norm(), 1e-13);
     // With u = 0 it is the free response.
-    const Eigen::VectorXd free = exact_step_linear_input(equations.A(), equations.B(), x0, Eigen::Vector2d::Zero(),
-                                                         Eigen::Vector2d::Zero(), 0.4);
+    const Eigen::VectorXd free = exact_step_linear_input(
+        equations.A(), equations.B(), x0, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), 0.4);
     EXPECT_LT((free - exact_free_response(equations.A(), x0, 0.4)).norm(), 1e-14);
 }
 
@@ -136,12 +141,15 @@ TEST(HlmIntegrator, CheckpointRestoreContinuesBitForBit) {
         const Eigen::VectorXd predicted = hlm.predict();
         hlm.correct(force(predicted, hlm.time() + dt));
     };
-    for (int n = 0; n < 50; ++n) step(a);
+    for (int n = 0; n < 50; ++n)
+        step(a);
     const HlmIntegrator::Checkpoint saved = a.checkpoint();
-    for (int n = 0; n < 50; ++n) step(a);
+    for (int n = 0; n < 50; ++n)
+        step(a);
     HlmIntegrator b(equations, dt, Eigen::Vector4d::Zero(), Eigen::Vector2d::Zero());
     b.restore(saved);
-    for (int n = 0; n < 50; ++n) step(b);
+    for (int n = 0; n < 50; ++n)
+        step(b);
     EXPECT_EQ(a.state(), b.state());
     EXPECT_EQ(a.step(), 100);
     EXPECT_EQ(b.time(), a.time());

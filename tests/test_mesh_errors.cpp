@@ -17,14 +17,16 @@ namespace {
 std::vector<std::string> lines_of(const std::string& path) {
     std::istringstream in(read_whole_file(path));
     std::vector<std::string> lines;
-    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    for (std::string line; std::getline(in, line);)
+        lines.push_back(line);
     return lines;
 }
 
 std::string write_lines(const std::string& name, const std::vector<std::string>& lines) {
     const std::string path = testing::TempDir() + name;
     std::ofstream out(path);
-    for (const std::string& line : lines) out << line << '\n';
+    for (const std::string& line : lines)
+        out << line << '\n';
     return path;
 }
 
@@ -37,7 +39,8 @@ std::size_t find_line(const std::vector<std::string>& lines, const std::string& 
         if (!inside) continue;
         std::istringstream words(lines[i]);
         std::vector<std::string> all;
-        for (std::string w; words >> w;) all.push_back(w);
+        for (std::string w; words >> w;)
+            all.push_back(w);
         if (int(all.size()) == tokens && (first_token.empty() || all[0] == first_token)) return i;
     }
     ADD_FAILURE() << "no line with " << tokens << " tokens after " << section;
@@ -52,7 +55,8 @@ std::size_t first_element_of_type(const std::vector<std::string>& lines, int typ
         if (!inside) continue;
         std::istringstream words(lines[i]);
         std::vector<std::string> all;
-        for (std::string w; words >> w;) all.push_back(w);
+        for (std::string w; words >> w;)
+            all.push_back(w);
         if (all.size() == 4 && all[0] == "3" && all[2] == std::to_string(type)) return i + 1;
     }
     ADD_FAILURE() << "no element block of type " << type;
@@ -70,7 +74,9 @@ std::string error_of(const std::string& path) {
     return "";
 }
 
-std::string at_line(const std::string& path, std::size_t index) { return path + ":" + std::to_string(index + 1) + ":"; }
+std::string at_line(const std::string& path, std::size_t index) {
+    return path + ":" + std::to_string(index + 1) + ":";
+}
 
 } // namespace
 
@@ -140,8 +146,10 @@ TEST(GmshErrors, InvertedElement) {
 
 TEST(GmshErrors, EmptyAndGarbageFiles) {
     EXPECT_NE(error_of(write_lines("empty.msh", {})).find("empty file"), std::string::npos);
-    EXPECT_NE(error_of(write_lines("garbage.msh", {"hello"})).find("expected '$MeshFormat'"), std::string::npos);
-    EXPECT_NE(error_of(write_lines("version.msh", {"$MeshFormat", "2.2 0 8", "$EndMeshFormat"})).find("version"),
+    EXPECT_NE(error_of(write_lines("garbage.msh", {"hello"})).find("expected '$MeshFormat'"),
+              std::string::npos);
+    EXPECT_NE(error_of(write_lines("version.msh", {"$MeshFormat", "2.2 0 8", "$EndMeshFormat"}))
+                  .find("version"),
               std::string::npos);
 }
 

@@ -5,8 +5,8 @@
 #include "io/hdf5_file.hpp"
 #include "mesh/readers/mesh_reader.hpp"
 #include "motion/mesh_motion.hpp"
-#include "structure/structure_config.hpp"
 #include "mpi_test_support.hpp"
+#include "structure/structure_config.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -22,11 +22,13 @@ using spinflex::test::world;
 
 namespace {
 
-std::string case_file(const std::string& name) { return std::string(SPINFLEX_SOURCE_DIR) + "/cases/" + name; }
+std::string case_file(const std::string& name) {
+    return std::string(SPINFLEX_SOURCE_DIR) + "/cases/" + name;
+}
 
 // Wall displacement of mode `mode` scaled so that the largest wall displacement is `amplitude`.
-std::vector<Vec3> mode_on_wall(const MeshMotion& motion, const Mesh& mesh, const ModeShapeField& shapes, int mode,
-                               double amplitude) {
+std::vector<Vec3> mode_on_wall(const MeshMotion& motion, const Mesh& mesh,
+                               const ModeShapeField& shapes, int mode, double amplitude) {
     std::vector<Vec3> d;
     double largest = 0.0;
     for (Index n : motion.wall_nodes()) {
@@ -44,7 +46,8 @@ std::vector<Vec3> mode_on_wall(const MeshMotion& motion, const Mesh& mesh, const
         largest = std::max(largest, norm(d.back()));
     }
     largest = world().max(largest);
-    for (Vec3& v : d) v *= amplitude / largest;
+    for (Vec3& v : d)
+        v *= amplitude / largest;
     return d;
 }
 
@@ -56,11 +59,13 @@ std::vector<Vec3> wall_points_of(const Mesh& mesh) {
     std::vector<Index> nodes;
     for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f)
         if (mesh.marker_names[mesh.face_marker[f]].rfind("wall", 0) == 0)
-            for (Index n : mesh.nodes_of_face(f)) nodes.push_back(n);
+            for (Index n : mesh.nodes_of_face(f))
+                nodes.push_back(n);
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
     std::vector<Vec3> points;
-    for (Index n : nodes) points.push_back(mesh.nodes[n]);
+    for (Index n : nodes)
+        points.push_back(mesh.nodes[n]);
     return points;
 }
 
@@ -72,22 +77,28 @@ TEST(RbfInterpolation, ReproducesTheDisplacementAtSupportPointsAndMeetsTheTolera
     const std::vector<Vec3> wall = wall_points_of(mesh);
     const auto beam = missile_beam();
     std::vector<Vec3> d;
-    for (const Vec3& x : wall) d.push_back(beam->displacement(0, x, "wall_body") * 2.5);
+    for (const Vec3& x : wall)
+        d.push_back(beam->displacement(0, x, "wall_body") * 2.5);
     RbfSettings settings;
     settings.max_levels = 1;
     settings.double_edge = false;
     RbfInterpolation rbf(wall, settings);
     const SelectionReport report = rbf.select(d);
     double largest = 0.0;
-    for (const Vec3& v : d) largest = std::max(largest, norm(v));
-    for (int index : rbf.support_indices(0)) EXPECT_LT(norm(rbf.evaluate(wall[index]) - d[index]), 1e-10 * largest);
+    for (const Vec3& v : d)
+        largest = std::max(largest, norm(v));
+    for (int index : rbf.support_indices(0))
+        EXPECT_LT(norm(rbf.evaluate(wall[index]) - d[index]), 1e-10 * largest);
     for (std::size_t i = 0; i < wall.size(); ++i) {
-        ASSERT_LE(norm(rbf.evaluate(wall[i]) - d[i]), settings.tolerance * largest * (1 + 1e-12)) << i;
+        ASSERT_LE(norm(rbf.evaluate(wall[i]) - d[i]), settings.tolerance * largest * (1 + 1e-12))
+            << i;
         ASSERT_LT(norm(rbf.evaluate(wall[i]) - rbf.wall_value(int(i))), 1e-12 * largest);
     }
     EXPECT_LE(report.max_error, settings.tolerance);
-    std::printf("[ info ] plain greedy, first missile mode: %d support points of %zu wall nodes (%.1f %%), %d iterations\n",
-                report.support_points, wall.size(), 100.0 * report.support_points / wall.size(), report.iterations);
+    std::printf("[ info ] plain greedy, first missile mode: %d support points of %zu wall nodes "
+                "(%.1f %%), %d iterations\n",
+                report.support_points, wall.size(), 100.0 * report.support_points / wall.size(),
+                report.iterations);
     EXPECT_LT(report.support_points, int(wall.size() / 10));
 }
 
@@ -97,16 +108,19 @@ TEST(RbfInterpolation, DoubleEdgeNeedsFewerIterationsThanPlainGreedy) {
     const std::vector<Vec3> wall = wall_points_of(mesh);
     const auto beam = missile_beam();
     std::vector<Vec3> d;
-    for (const Vec3& x : wall) d.push_back(beam->displacement(0, x, "wall_body"));
+    for (const Vec3& x : wall)
+        d.push_back(beam->displacement(0, x, "wall_body"));
     RbfSettings plain;
     plain.double_edge = false;
     RbfSettings double_edge = plain;
     double_edge.double_edge = true;
     RbfInterpolation a(wall, plain), b(wall, double_edge);
     const SelectionReport ra = a.select(d), rb = b.select(d);
-    std::printf("[ info ] first missile mode, tol 1e-3: plain %d iterations (%d points, %d levels), double-edge %d "
+    std::printf("[ info ] first missile mode, tol 1e-3: plain %d iterations (%d points, %d "
+                "levels), double-edge %d "
                 "iterations (%d points, %d levels)\n",
-                ra.iterations, ra.support_points, ra.levels, rb.iterations, rb.support_points, rb.levels);
+                ra.iterations, ra.support_points, ra.levels, rb.iterations, rb.support_points,
+                rb.levels);
     EXPECT_LT(rb.iterations, ra.iterations);
     EXPECT_LE(rb.max_error, 1e-3);
     EXPECT_LE(ra.max_error, 1e-3);
@@ -116,9 +130,11 @@ TEST(RbfInterpolation, AllBasesInterpolateASmoothField) {
     if (!world().is_root()) return;
     const Mesh mesh = read_mesh(test::mesh("mixed_box.msh"));
     std::vector<Vec3> points;
-    for (const Vec3& x : mesh.nodes) points.push_back(x);
+    for (const Vec3& x : mesh.nodes)
+        points.push_back(x);
     std::vector<Vec3> d;
-    for (const Vec3& x : points) d.push_back({0.01 * std::sin(x.x), 0.02 * x.y * x.z, -0.01 * x.x * x.x});
+    for (const Vec3& x : points)
+        d.push_back({0.01 * std::sin(x.x), 0.02 * x.y * x.z, -0.01 * x.x * x.x});
     for (RbfBasis basis : {RbfBasis::wendland_c0, RbfBasis::wendland_c2, RbfBasis::wendland_c4,
                            RbfBasis::thin_plate_spline}) {
         RbfSettings settings;
@@ -129,7 +145,8 @@ TEST(RbfInterpolation, AllBasesInterpolateASmoothField) {
         const SelectionReport report = rbf.select(d);
         EXPECT_LE(report.max_error, 1e-4) << name(basis);
         for (std::size_t i = 0; i < points.size(); ++i)
-            ASSERT_LE(norm(rbf.evaluate(points[i]) - d[i]), 1.0001e-4 * 0.09) << name(basis) << " " << i;
+            ASSERT_LE(norm(rbf.evaluate(points[i]) - d[i]), 1.0001e-4 * 0.09)
+                << name(basis) << " " << i;
     }
 }
 
@@ -148,13 +165,16 @@ TEST(MeshMotion, RigidRotationKeepsVolumesAndGivesRigidVelocities) {
         EXPECT_NEAR(report.min_volume_ratio, 1.0, 1e-12);
     }
     // Velocity omega_inertial x (r - r_cg) with omega_inertial = T (31.3, 0, 0).
-    const Eigen::Matrix3d T = body_to_inertial(Attitude{31.3 * 0.1, 2.07 * constants::pi / 180, 0.0});
+    const Eigen::Matrix3d T =
+        body_to_inertial(Attitude{31.3 * 0.1, 2.07 * constants::pi / 180, 0.0});
     const Eigen::Vector3d omega = T * Eigen::Vector3d(31.3, 0, 0);
     for (Index n = 0; n < distributed.mesh.node_count(); ++n) {
         const Vec3& r = distributed.mesh.nodes[n];
         const Eigen::Vector3d expected = omega.cross(Eigen::Vector3d(r.x - 2.4, r.y, r.z));
         const Vec3& v = motion.node_velocities()[n];
-        ASSERT_LT((Eigen::Vector3d(v.x, v.y, v.z) - expected).norm(), 1e-10 * (1.0 + expected.norm())) << n;
+        ASSERT_LT((Eigen::Vector3d(v.x, v.y, v.z) - expected).norm(),
+                  1e-10 * (1.0 + expected.norm()))
+            << n;
     }
 }
 
@@ -167,11 +187,12 @@ TEST(MeshMotion, MissileBentByItsFirstModeStaysValidAndMatchesSerial) {
     const std::vector<Vec3> d = mode_on_wall(motion, distributed.mesh, *beam, 0, 0.3);
     const MotionReport report = motion.update(0.0, d);
     if (world().is_root())
-        std::printf("[ info ] missile, first mode, 0.3 m tip: %d support points, %d levels, wall error %.2e, min volume "
+        std::printf("[ info ] missile, first mode, 0.3 m tip: %d support points, %d levels, wall "
+                    "error %.2e, min volume "
                     "ratio %.3f at (%.2f, %.2f, %.2f); selection %.3f s, evaluation %.3f s\n",
-                    report.support_points, report.levels, report.max_wall_error, report.min_volume_ratio,
-                    report.worst_location.x, report.worst_location.y, report.worst_location.z,
-                    report.seconds_selection, report.seconds_evaluation);
+                    report.support_points, report.levels, report.max_wall_error,
+                    report.min_volume_ratio, report.worst_location.x, report.worst_location.y,
+                    report.worst_location.z, report.seconds_selection, report.seconds_evaluation);
     EXPECT_GT(report.min_volume_ratio, 0.0);
     EXPECT_GT(report.min_volume_m3, 0.0);
     EXPECT_LE(report.max_wall_error, 1e-3);
@@ -184,12 +205,14 @@ TEST(MeshMotion, MissileBentByItsFirstModeStaysValidAndMatchesSerial) {
     // (to round-off of x0 - r_cg + r_cg)
     for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
         if (mesh.marker_names[mesh.face_marker[f]] != "farfield") continue;
-        for (Index n : mesh.nodes_of_face(f)) ASSERT_LT(norm(mesh.nodes[n] - motion.initial_positions()[n]), 1e-14);
+        for (Index n : mesh.nodes_of_face(f))
+            ASSERT_LT(norm(mesh.nodes[n] - motion.initial_positions()[n]), 1e-14);
     }
     // Halo nodes carry exactly their owners' positions.
     std::vector<double> positions(std::size_t(mesh.node_count()) * 3);
     for (Index n = 0; n < mesh.node_count(); ++n)
-        positions[3 * n] = mesh.nodes[n].x, positions[3 * n + 1] = mesh.nodes[n].y, positions[3 * n + 2] = mesh.nodes[n].z;
+        positions[3 * n] = mesh.nodes[n].x, positions[3 * n + 1] = mesh.nodes[n].y,
+                      positions[3 * n + 2] = mesh.nodes[n].z;
     std::vector<double> exchanged = positions;
     distributed.node_halo.exchange(exchanged, 3);
     EXPECT_EQ(exchanged, positions);
@@ -204,13 +227,15 @@ TEST(MeshMotion, MissileBentByItsFirstModeStaysValidAndMatchesSerial) {
     const std::string path = output_dir() + "/motion_" + std::to_string(world().size()) + ".h5";
     {
         Hdf5File file(path, Hdf5Mode::create, true);
-        file.write_rows<double>("/nodes", std::size_t(distributed.global_node_count), 3, rows, owned);
+        file.write_rows<double>("/nodes", std::size_t(distributed.global_node_count), 3, rows,
+                                owned);
     }
     world().barrier();
     if (world().size() > 1 && world().is_root()) {
         const std::string serial = output_dir() + "/motion_1.h5";
         ASSERT_TRUE(std::filesystem::exists(serial)) << "run the 1-rank test first";
-        EXPECT_EQ(Hdf5File(serial, Hdf5Mode::read).read<double>("/nodes"), Hdf5File(path, Hdf5Mode::read).read<double>("/nodes"));
+        EXPECT_EQ(Hdf5File(serial, Hdf5Mode::read).read<double>("/nodes"),
+                  Hdf5File(path, Hdf5Mode::read).read<double>("/nodes"));
     }
 }
 
@@ -222,7 +247,8 @@ TEST(MeshMotion, SupportSetIsReusedUntilItsErrorExceedsTheTolerance) {
     const std::vector<Vec3> mode2 = mode_on_wall(motion, distributed.mesh, *beam, 2, 0.1);
     EXPECT_TRUE(motion.update(0.0, mode1).reselected);
     std::vector<Vec3> scaled = mode1;
-    for (Vec3& v : scaled) v *= 0.5;
+    for (Vec3& v : scaled)
+        v *= 0.5;
     const MotionReport same_shape = motion.update(1e-3, scaled); // same shape, other amplitude
     EXPECT_FALSE(same_shape.reselected);
     EXPECT_LE(same_shape.max_wall_error, 1e-3);
@@ -238,17 +264,20 @@ TEST(MeshMotion, AgardWingTwistedByItsFirstTorsionModeStaysValid) {
     MeshMotion motion(world(), distributed, settings);
     const StructureCase wing = read_structure_config(case_file("agard445/structure.yaml"));
     // Mode 2 is the first torsion mode; 5 % of the tip chord at the tip.
-    const std::vector<Vec3> d = mode_on_wall(motion, distributed.mesh, *wing.shapes, 1, 0.05 * 0.3682);
+    const std::vector<Vec3> d =
+        mode_on_wall(motion, distributed.mesh, *wing.shapes, 1, 0.05 * 0.3682);
     const MotionReport report = motion.update(0.0, d);
     if (world().is_root())
-        std::printf("[ info ] AGARD first torsion, 5 %% tip chord: %d support points, min volume ratio %.3f\n",
+        std::printf("[ info ] AGARD first torsion, 5 %% tip chord: %d support points, min volume "
+                    "ratio %.3f\n",
                     report.support_points, report.min_volume_ratio);
     EXPECT_GT(report.min_volume_ratio, 0.0);
     // Sliding symmetry plane: no displacement normal to y = 0.
     const Mesh& mesh = distributed.mesh;
     for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
         if (mesh.marker_names[mesh.face_marker[f]] != "symmetry") continue;
-        for (Index n : mesh.nodes_of_face(f)) ASSERT_LT(std::abs(mesh.nodes[n].y), 1e-15);
+        for (Index n : mesh.nodes_of_face(f))
+            ASSERT_LT(std::abs(mesh.nodes[n].y), 1e-15);
     }
 }
 
@@ -263,7 +292,8 @@ TEST(MeshMotion, CollapsedCellStopsWithTheWorstCellAndCallsTheCheckpointHook) {
         motion.update(0.0, d);
         ADD_FAILURE() << "an invalid mesh was accepted";
     } catch (const InvalidMeshError& error) {
-        EXPECT_NE(std::string(error.what()).find("invalid cell: cell"), std::string::npos) << error.what();
+        EXPECT_NE(std::string(error.what()).find("invalid cell: cell"), std::string::npos)
+            << error.what();
         EXPECT_LE(error.report().min_volume_ratio, 0.0);
     }
     EXPECT_TRUE(hook_called);

@@ -14,7 +14,9 @@
 using namespace spinflex;
 
 namespace {
-std::string case_file(const std::string& name) { return std::string(SPINFLEX_SOURCE_DIR) + "/cases/" + name; }
+std::string case_file(const std::string& name) {
+    return std::string(SPINFLEX_SOURCE_DIR) + "/cases/" + name;
+}
 } // namespace
 
 TEST(AgardModel, FrequenciesAndGeneralizedMassInSI) {
@@ -39,15 +41,18 @@ TEST(AgardModel, InterpolatedShapesReproduceTheGridValues) {
     const GridModeShapes shapes(grid);
     for (int mode = 0; mode < 4; ++mode) {
         double largest = 0.0;
-        for (const Vec3& d : grid.shapes_m[mode]) largest = std::max(largest, norm(d));
+        for (const Vec3& d : grid.shapes_m[mode])
+            largest = std::max(largest, norm(d));
         ASSERT_GT(largest, 0.0);
         for (std::size_t p = 0; p < grid.points_m.size(); ++p) {
             const Vec3 d = shapes.displacement(mode, grid.points_m[p], "wall");
-            EXPECT_LT(norm(d - grid.shapes_m[mode][p]), 1e-10 * largest) << "mode " << mode + 1 << " point " << p;
+            EXPECT_LT(norm(d - grid.shapes_m[mode][p]), 1e-10 * largest)
+                << "mode " << mode + 1 << " point " << p;
         }
     }
     // The root is clamped.
-    for (std::size_t p = 0; p < 11; ++p) EXPECT_EQ(norm(grid.shapes_m[0][p]), 0.0);
+    for (std::size_t p = 0; p < 11; ++p)
+        EXPECT_EQ(norm(grid.shapes_m[0][p]), 0.0);
 }
 
 TEST(ThinPlateSpline, ReproducesLinearFieldsEverywhere) {
@@ -59,7 +64,8 @@ TEST(ThinPlateSpline, ReproducesLinearFieldsEverywhere) {
     }
     const ThinPlateSpline spline(centres, values);
     for (double x : {-0.7, 0.0, 0.4, 1.3})
-        for (double y : {-0.5, 0.2, 0.9}) EXPECT_NEAR(spline.evaluate(x, y)[0], 0.3 - 1.2 * x + 0.7 * y, 1e-10);
+        for (double y : {-0.5, 0.2, 0.9})
+            EXPECT_NEAR(spline.evaluate(x, y)[0], 0.3 - 1.2 * x + 0.7 * y, 1e-10);
 }
 
 TEST(ModalFile, RoundTripKeepsTheModelExactly) {

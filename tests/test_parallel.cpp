@@ -8,8 +8,8 @@
 #include "io/time_history.hpp"
 #include "mesh/quality.hpp"
 #include "mesh/readers/mesh_reader.hpp"
-#include "partition/partition_file.hpp"
 #include "mpi_test_support.hpp"
+#include "partition/partition_file.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -33,11 +33,13 @@ const char* mesh_name = "missile_coarse.msh";
 TEST(DistributedMesh, EveryCellIsOwnedOnceAndVolumesAddUp) {
     const DistributedMesh distributed = distribute_mesh(world(), test::mesh(mesh_name));
     const Mesh& mesh = distributed.mesh;
-    std::vector<std::int64_t> owned(mesh.cell_global_ids.begin(), mesh.cell_global_ids.begin() + mesh.owned_cell_count);
+    std::vector<std::int64_t> owned(mesh.cell_global_ids.begin(),
+                                    mesh.cell_global_ids.begin() + mesh.owned_cell_count);
     auto all = world().all_gather(owned);
     std::sort(all.begin(), all.end());
     ASSERT_EQ(std::int64_t(all.size()), distributed.global_cell_count);
-    for (std::size_t i = 0; i < all.size(); ++i) ASSERT_EQ(all[i], std::int64_t(i));
+    for (std::size_t i = 0; i < all.size(); ++i)
+        ASSERT_EQ(all[i], std::int64_t(i));
 
     const Mesh serial = read_mesh(test::mesh(mesh_name));
     const double serial_volume = assess(serial).total_volume;
@@ -65,19 +67,23 @@ TEST(DistributedMesh, HaloExchangeDeliversTheOwnersValues) {
     constexpr int components = 3;
     std::vector<double> cells(std::size_t(mesh.cell_count()) * components, -1.0);
     for (Index c = 0; c < mesh.owned_cell_count; ++c)
-        for (int k = 0; k < components; ++k) cells[c * components + k] = double(mesh.cell_global_ids[c]) * (k + 1);
+        for (int k = 0; k < components; ++k)
+            cells[c * components + k] = double(mesh.cell_global_ids[c]) * (k + 1);
     distributed.cell_halo.exchange(cells, components);
     for (Index c = 0; c < mesh.cell_count(); ++c)
         for (int k = 0; k < components; ++k)
-            ASSERT_EQ(cells[c * components + k], double(mesh.cell_global_ids[c]) * (k + 1)) << "cell " << c;
+            ASSERT_EQ(cells[c * components + k], double(mesh.cell_global_ids[c]) * (k + 1))
+                << "cell " << c;
 
     std::vector<double> nodes(mesh.node_count(), -1.0);
     for (Index n = 0; n < mesh.node_count(); ++n)
         if (mesh.node_owner_rank[n] == world().rank()) nodes[n] = double(mesh.node_global_ids[n]);
     distributed.node_halo.exchange(nodes, 1);
-    for (Index n = 0; n < mesh.node_count(); ++n) ASSERT_EQ(nodes[n], double(mesh.node_global_ids[n])) << n;
+    for (Index n = 0; n < mesh.node_count(); ++n)
+        ASSERT_EQ(nodes[n], double(mesh.node_global_ids[n])) << n;
     // Exchanges are reusable: a second one with other values works too.
-    for (double& value : cells) value = -value;
+    for (double& value : cells)
+        value = -value;
     distributed.cell_halo.exchange(cells, components);
     for (Index c = mesh.owned_cell_count; c < mesh.cell_count(); ++c)
         ASSERT_EQ(cells[c * components], -double(mesh.cell_global_ids[c]));
@@ -106,11 +112,13 @@ TEST(PartitionFile, RoundTripEqualsOnTheFlyPartitioning) {
 }
 
 TEST(PartitionFile, WrongNumberOfPartsFailsOnEveryRank) {
-    const std::string path = output_dir() + "/partition_wrong_" + std::to_string(world().size()) + ".h5";
+    const std::string path =
+        output_dir() + "/partition_wrong_" + std::to_string(world().size()) + ".h5";
     if (world().is_root()) {
         const Mesh mesh = read_mesh(test::mesh("mixed_box.msh"));
         const int parts = world().size() + 1;
-        write_partition_file(path, split_mesh(mesh, partition_cells(mesh, parts), parts), {}, "mixed_box.msh");
+        write_partition_file(path, split_mesh(mesh, partition_cells(mesh, parts), parts), {},
+                             "mixed_box.msh");
     }
     world().barrier();
     EXPECT_THROW(read_partition_file(world(), path), Error);
@@ -120,9 +128,11 @@ TEST(SolutionOutput, ParallelFileEqualsSerialMeshAndSerialRun) {
     const DistributedMesh distributed = distribute_mesh(world(), test::mesh(mesh_name));
     const Mesh& mesh = distributed.mesh;
     std::vector<double> ids(mesh.cell_count());
-    for (Index c = 0; c < mesh.cell_count(); ++c) ids[c] = double(mesh.cell_global_ids[c]);
+    for (Index c = 0; c < mesh.cell_count(); ++c)
+        ids[c] = double(mesh.cell_global_ids[c]);
     std::vector<double> pressure(mesh.boundary_face_count());
-    for (Index b = 0; b < mesh.boundary_face_count(); ++b) pressure[b] = double(mesh.boundary_face_global_ids[b]);
+    for (Index b = 0; b < mesh.boundary_face_count(); ++b)
+        pressure[b] = double(mesh.boundary_face_global_ids[b]);
     const std::string path = output_dir() + "/solution_" + std::to_string(world().size()) + ".h5";
     write_solution(world(), distributed, path, {{"volume", mesh.cell_volume, 1}, {"id", ids, 1}},
                    {{"face_id", pressure, 1}}, 0.25);
@@ -146,11 +156,13 @@ TEST(SolutionOutput, ParallelFileEqualsSerialMeshAndSerialRun) {
     std::size_t k = 0;
     for (Index c = 0; c < serial.cell_count(); ++c) {
         ASSERT_EQ(topology[k++], xdmf_code(serial.cell_types[c]));
-        for (Index node : serial.nodes_of_cell(c)) ASSERT_EQ(topology[k++], node);
+        for (Index node : serial.nodes_of_cell(c))
+            ASSERT_EQ(topology[k++], node);
     }
     ASSERT_EQ(k, topology.size());
     const auto face_id = file.read<double>("/boundary/face_id");
-    for (std::size_t b = 0; b < face_id.size(); ++b) ASSERT_EQ(face_id[b], double(b));
+    for (std::size_t b = 0; b < face_id.size(); ++b)
+        ASSERT_EQ(face_id[b], double(b));
     EXPECT_TRUE(std::filesystem::exists(xdmf_path_for(path)));
     EXPECT_EQ(file.read_double_attribute("/", "time"), 0.25);
 
@@ -161,7 +173,8 @@ TEST(SolutionOutput, ParallelFileEqualsSerialMeshAndSerialRun) {
         Hdf5File reference(serial_path, Hdf5Mode::read);
         for (const char* name : {"/mesh/nodes", "/cells/id", "/boundary/face_id"})
             EXPECT_EQ(file.read<double>(name), reference.read<double>(name)) << name;
-        EXPECT_EQ(file.read<std::int64_t>("/mesh/topology"), reference.read<std::int64_t>("/mesh/topology"));
+        EXPECT_EQ(file.read<std::int64_t>("/mesh/topology"),
+                  reference.read<std::int64_t>("/mesh/topology"));
         const auto reference_volume = reference.read<double>("/cells/volume");
         for (std::size_t c = 0; c < volume.size(); ++c)
             ASSERT_NEAR(volume[c], reference_volume[c], 1e-13 * reference_volume[c]);
@@ -173,7 +186,8 @@ TEST(Checkpoint, RestoresOnEveryRankAndNeverLeavesAPartialFile) {
     const Mesh& mesh = distributed.mesh;
     std::vector<double> state(std::size_t(mesh.cell_count()) * 5);
     for (Index c = 0; c < mesh.cell_count(); ++c)
-        for (int k = 0; k < 5; ++k) state[c * 5 + k] = std::sin(double(mesh.cell_global_ids[c]) + k);
+        for (int k = 0; k < 5; ++k)
+            state[c * 5 + k] = std::sin(double(mesh.cell_global_ids[c]) + k);
     const std::string path = output_dir() + "/checkpoint_" + std::to_string(world().size()) + ".h5";
     write_checkpoint(world(), distributed, path, {{"state", state, 5}}, {42, 1.5});
     EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
@@ -190,7 +204,8 @@ TEST(TimeHistory, AppendsRowsAndContinuesAfterReopen) {
     {
         Hdf5File file(path, Hdf5Mode::create);
         TimeHistory history(file, "/history/forces", {"time", "cn", "cm"});
-        for (int i = 0; i < 300; ++i) history.append(std::vector<double>{0.1 * i, 1.0 + i, -double(i)});
+        for (int i = 0; i < 300; ++i)
+            history.append(std::vector<double>{0.1 * i, 1.0 + i, -double(i)});
     }
     {
         Hdf5File file(path, Hdf5Mode::read_write);

@@ -15,7 +15,8 @@ using namespace spinflex;
 namespace {
 
 ModalModel missile_modal() {
-    return read_structure_config(std::string(SPINFLEX_SOURCE_DIR) + "/cases/missile/structure.yaml").modal;
+    return read_structure_config(std::string(SPINFLEX_SOURCE_DIR) + "/cases/missile/structure.yaml")
+        .modal;
 }
 
 AngularMotion spin(double rate) {
@@ -32,17 +33,21 @@ TEST(SpinningTerms, HIsAntisymmetricAndGyroscopicCouplingOnlyWithinPairs) {
     const int n = terms.modes;
     double largest = 0.0;
     for (int j = 0; j < n; ++j)
-        for (int k = 0; k < n; ++k) largest = std::max(largest, terms.h_of(j, k).norm());
+        for (int k = 0; k < n; ++k)
+            largest = std::max(largest, terms.h_of(j, k).norm());
     for (int j = 0; j < n; ++j)
-        for (int k = 0; k < n; ++k) EXPECT_LT((terms.h_of(j, k) + terms.h_of(k, j)).norm(), 1e-15 * largest);
+        for (int k = 0; k < n; ++k)
+            EXPECT_LT((terms.h_of(j, k) + terms.h_of(k, j)).norm(), 1e-15 * largest);
     equations.set_motion(spin(31.3));
     const Eigen::MatrixXd& G = equations.gyroscopic();
     EXPECT_LT((G + G.transpose()).cwiseAbs().maxCoeff(), 1e-13 * G.cwiseAbs().maxCoeff());
     for (int j = 0; j < n; ++j)
         for (int k = 0; k < n; ++k) {
             const bool pair = j / 2 == k / 2 && j != k;
-            if (pair) EXPECT_GT(std::abs(G(j, k)), 1.0) << j << "," << k;
-            else EXPECT_LT(std::abs(G(j, k)), 1e-10 * G.cwiseAbs().maxCoeff()) << j << "," << k;
+            if (pair)
+                EXPECT_GT(std::abs(G(j, k)), 1.0) << j << "," << k;
+            else
+                EXPECT_LT(std::abs(G(j, k)), 1e-10 * G.cwiseAbs().maxCoeff()) << j << "," << k;
         }
     // For mass-normalized pairs h_(2p-1)(2p) = M x_axis: G = -2 Omega.
     EXPECT_NEAR(G(0, 1), -2.0 * 31.3, 1e-9);
@@ -61,8 +66,11 @@ TEST(SpinningTerms, PairFrequenciesSplitExactlyIntoOmegaMinusAndPlusSpin) {
             int found = 0;
             for (const NaturalFrequency& f : frequencies) {
                 if (f.dominant_mode / 2 != p) continue;
-                const double expected = std::abs(f.frequency_hz - lower) < std::abs(f.frequency_hz - upper) ? lower : upper;
-                EXPECT_NEAR(f.frequency_hz / expected, 1.0, 1e-8) << "pair " << p + 1 << " spin " << rate;
+                const double expected =
+                    std::abs(f.frequency_hz - lower) < std::abs(f.frequency_hz - upper) ? lower
+                                                                                        : upper;
+                EXPECT_NEAR(f.frequency_hz / expected, 1.0, 1e-8)
+                    << "pair " << p + 1 << " spin " << rate;
                 EXPECT_LT(std::abs(f.damping_ratio), 1e-8);
                 ++found;
             }

@@ -12,6 +12,8 @@ inline std::string mesh_dir() {
     const char* dir = std::getenv("SPINFLEX_TEST_MESHES");
     return dir ? dir : "test-meshes";
 }
-inline std::string mesh(const std::string& name) { return mesh_dir() + "/" + name; }
+inline std::string mesh(const std::string& name) {
+    return mesh_dir() + "/" + name;
+}
 
 } // namespace spinflex::test

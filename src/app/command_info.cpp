@@ -11,14 +11,16 @@
 namespace spinflex::app {
 
 Runner add_info_command(CLI::App& app) {
-    auto* command = app.add_subcommand("info", "Print counts, markers, volumes and quality of a mesh (.msh, .su2)");
+    auto* command = app.add_subcommand(
+        "info", "Print counts, markers, volumes and quality of a mesh (.msh, .su2)");
     auto path = std::make_shared<std::string>();
     command->add_option("mesh", *path, "Mesh file (Gmsh MSH 4.1 ASCII/binary or SU2)")->required();
     return [path]() {
         if (!Communicator::world().is_root()) return 0;
         const auto start = std::chrono::steady_clock::now();
         const Mesh mesh = read_mesh(*path);
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const MeshQuality quality = assess(mesh);
         std::printf("mesh             %s (read and built in %.2f s)\n%s", path->c_str(), seconds,
                     format_quality(quality).c_str());

@@ -45,7 +45,9 @@ void log(const Communicator& world, const char* format, auto... values) {
 int run(const std::string& config_path) {
     const Communicator world = Communicator::world();
     const auto start = std::chrono::steady_clock::now();
-    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    auto elapsed = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
     RunConfig config;
     try {
         config = read_run_config(config_path);
@@ -59,37 +61,46 @@ int run(const std::string& config_path) {
                                       : read_partition_file(world, config.partition_file);
     const Mesh& mesh = distributed.mesh;
     if (config.partition_file.empty())
-        log(world, "[%7.2f s] read %s, partitioned: edge cut %lld, imbalance %.3f\n", elapsed(), config.mesh.c_str(),
-            report.edge_cut, report.load_imbalance);
-    else log(world, "[%7.2f s] read partition file %s\n", elapsed(), config.partition_file.c_str());
+        log(world, "[%7.2f s] read %s, partitioned: edge cut %lld, imbalance %.3f\n", elapsed(),
+            config.mesh.c_str(), report.edge_cut, report.load_imbalance);
+    else
+        log(world, "[%7.2f s] read partition file %s\n", elapsed(), config.partition_file.c_str());
 
     const MeshQuality quality = assess(mesh);
     const long long owned = world.sum((long long)mesh.owned_cell_count);
     const double volume = world.sum(quality.total_volume);
     const double min_volume = world.min(quality.min_volume);
     const double closure = world.max(quality.max_closure_error);
-    log(world, "[%7.2f s] mesh check: %lld cells (%lld in file), volume %.9e m^3, min cell %.3e m^3, closure %.1e\n",
+    log(world,
+        "[%7.2f s] mesh check: %lld cells (%lld in file), volume %.9e m^3, min cell %.3e m^3, "
+        "closure %.1e\n",
         elapsed(), owned, (long long)distributed.global_cell_count, volume, min_volume, closure);
     if (owned != distributed.global_cell_count || min_volume <= 0.0 || closure > 1e-12)
-        throw CollectiveError("mesh check failed (cells owned twice or not at all, non-positive volume or open cell)");
+        throw CollectiveError("mesh check failed (cells owned twice or not at all, non-positive "
+                              "volume or open cell)");
 
     // Halo check: each ghost must receive its owner's value (the global id).
     std::vector<double> ids(mesh.cell_count(), -1.0);
-    for (Index c = 0; c < mesh.owned_cell_count; ++c) ids[c] = double(mesh.cell_global_ids[c]);
+    for (Index c = 0; c < mesh.owned_cell_count; ++c)
+        ids[c] = double(mesh.cell_global_ids[c]);
     distributed.cell_halo.exchange(ids, 1);
     long long wrong = 0;
-    for (Index c = 0; c < mesh.cell_count(); ++c) wrong += ids[c] != double(mesh.cell_global_ids[c]);
+    for (Index c = 0; c < mesh.cell_count(); ++c)
+        wrong += ids[c] != double(mesh.cell_global_ids[c]);
     wrong = world.sum(wrong);
     const long long ghosts = world.sum((long long)distributed.cell_halo.ghost_count());
     log(world, "[%7.2f s] halo exchange: %lld ghost cells, %lld wrong\n", elapsed(), ghosts, wrong);
     if (wrong != 0) throw CollectiveError("halo exchange delivered wrong values");
 
     std::filesystem::create_directories(config.output_directory);
-    const std::string output = (std::filesystem::path(config.output_directory) / (config.name + ".h5")).string();
+    const std::string output =
+        (std::filesystem::path(config.output_directory) / (config.name + ".h5")).string();
     std::vector<double> rank(mesh.cell_count(), double(world.rank()));
-    write_solution(world, distributed, output,
-                   {{"partition", rank, 1}, {"volume", mesh.cell_volume, 1}, {"global_id", ids, 1}});
-    log(world, "[%7.2f s] wrote %s and %s\n", elapsed(), output.c_str(), xdmf_path_for(output).c_str());
+    write_solution(
+        world, distributed, output,
+        {{"partition", rank, 1}, {"volume", mesh.cell_volume, 1}, {"global_id", ids, 1}});
+    log(world, "[%7.2f s] wrote %s and %s\n", elapsed(), output.c_str(),
+        xdmf_path_for(output).c_str());
     return 0;
 }
 
@@ -97,7 +108,8 @@ int run(const std::string& config_path) {
 
 Runner add_run_command(CLI::App& app) {
     auto path = std::make_shared<std::string>();
-    auto* command = app.add_subcommand("run", "Run a case from its YAML configuration (use under mpirun)");
+    auto* command =
+        app.add_subcommand("run", "Run a case from its YAML configuration (use under mpirun)");
     command->add_option("config", *path, "Case configuration file (.yaml)")->required();
     return [path]() { return run(*path); };
 }

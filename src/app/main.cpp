@@ -10,7 +10,8 @@
 int main(int argc, char** argv) {
     spinflex::MpiSession mpi(argc, argv);
     const auto world = spinflex::Communicator::world();
-    CLI::App app{"spinflex - CFD-based aeroelastic solver for flexible spinning missiles and wings"};
+    CLI::App app{
+        "spinflex - CFD-based aeroelastic solver for flexible spinning missiles and wings"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "spinflex 0.1.0");
     std::map<std::string, spinflex::app::Runner> runners;
@@ -25,7 +26,8 @@ int main(int argc, char** argv) {
         return code == 0 ? 0 : 2;
     }
     try {
-        for (const auto* sub : app.get_subcommands()) return runners.at(sub->get_name())();
+        for (const auto* sub : app.get_subcommands())
+            return runners.at(sub->get_name())();
     } catch (const spinflex::CollectiveError& error) {
         // Every rank has the same message: print it once and end normally.
         if (world.is_root()) std::fprintf(stderr, "spinflex: error: %s\n", error.what());

@@ -33,20 +33,25 @@ void ConfigSection::allow_only(const std::vector<std::string>& allowed) const {
         const std::string key = entry.first.as<std::string>();
         if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
         std::string list;
-        for (const std::string& name : allowed) list += (list.empty() ? "" : ", ") + name;
+        for (const std::string& name : allowed)
+            list += (list.empty() ? "" : ", ") + name;
         const long line = entry.first.Mark().line + 1;
         throw input_error(file_, line,
-                          "unknown key '" + (path_.empty() ? key : path_ + "." + key) + "' (valid keys: " + list + ")");
+                          "unknown key '" + (path_.empty() ? key : path_ + "." + key) +
+                              "' (valid keys: " + list + ")");
     }
 }
 
-bool ConfigSection::has(const std::string& key) const { return bool(node_[key]); }
+bool ConfigSection::has(const std::string& key) const {
+    return bool(node_[key]);
+}
 
 YAML::Node ConfigSection::value(const std::string& key) const {
     const YAML::Node node = node_[key];
     if (!node) {
         const long line = node_.Mark().line >= 0 ? node_.Mark().line + 1 : 0;
-        throw input_error(file_, line, "missing key '" + (path_.empty() ? key : path_ + "." + key) + "'");
+        throw input_error(file_, line,
+                          "missing key '" + (path_.empty() ? key : path_ + "." + key) + "'");
     }
     return node;
 }

@@ -7,8 +7,9 @@
 
 namespace spinflex {
 
-void write_checkpoint(const Communicator& communicator, const DistributedMesh& distributed, const std::string& path,
-                      const std::vector<CellField>& fields, const CheckpointInfo& info) {
+void write_checkpoint(const Communicator& communicator, const DistributedMesh& distributed,
+                      const std::string& path, const std::vector<CellField>& fields,
+                      const CheckpointInfo& info) {
     const Mesh& mesh = distributed.mesh;
     const std::string temporary = path + ".tmp";
     {
@@ -17,9 +18,10 @@ void write_checkpoint(const Communicator& communicator, const DistributedMesh& d
         for (Index c = 0; c < mesh.owned_cell_count; ++c)
             rows[c] = mesh.cell_global_ids.empty() ? c : mesh.cell_global_ids[c];
         for (const CellField& field : fields)
-            file.write_rows<double>("/fields/" + field.name, std::size_t(distributed.global_cell_count),
-                                    std::size_t(field.components), rows,
-                                    field.values.first(std::size_t(mesh.owned_cell_count) * field.components));
+            file.write_rows<double>(
+                "/fields/" + field.name, std::size_t(distributed.global_cell_count),
+                std::size_t(field.components), rows,
+                field.values.first(std::size_t(mesh.owned_cell_count) * field.components));
         file.write_attribute("/", "step", info.step);
         file.write_attribute("/", "time", info.time);
         file.write_attribute("/", "global_cell_count", (long long)distributed.global_cell_count);
@@ -37,7 +39,8 @@ void write_checkpoint(const Communicator& communicator, const DistributedMesh& d
 }
 
 std::map<std::string, std::vector<double>> read_checkpoint(const Communicator& communicator,
-                                                           const DistributedMesh& distributed, const std::string& path,
+                                                           const DistributedMesh& distributed,
+                                                           const std::string& path,
                                                            const std::vector<std::string>& names,
                                                            CheckpointInfo& info) {
     const Mesh& mesh = distributed.mesh;
@@ -47,9 +50,11 @@ std::map<std::string, std::vector<double>> read_checkpoint(const Communicator& c
     info.step = file.read_integer_attribute("/", "step");
     info.time = file.read_double_attribute("/", "time");
     std::vector<std::int64_t> rows(mesh.cell_count());
-    for (Index c = 0; c < mesh.cell_count(); ++c) rows[c] = mesh.cell_global_ids.empty() ? c : mesh.cell_global_ids[c];
+    for (Index c = 0; c < mesh.cell_count(); ++c)
+        rows[c] = mesh.cell_global_ids.empty() ? c : mesh.cell_global_ids[c];
     std::map<std::string, std::vector<double>> result;
-    for (const std::string& name : names) result[name] = file.read_rows<double>("/fields/" + name, rows);
+    for (const std::string& name : names)
+        result[name] = file.read_rows<double>("/fields/" + name, rows);
     (void)communicator;
     return result;
 }

@@ -17,13 +17,15 @@ struct CheckpointInfo {
     double time = 0.0; // s
 };
 
-void write_checkpoint(const Communicator& communicator, const DistributedMesh& mesh, const std::string& path,
-                      const std::vector<CellField>& fields, const CheckpointInfo& info);
+void write_checkpoint(const Communicator& communicator, const DistributedMesh& mesh,
+                      const std::string& path, const std::vector<CellField>& fields,
+                      const CheckpointInfo& info);
 
 // Reads the named fields for the rank's cells (owned and ghosts); components per cell
 // as stored. Collective.
 std::map<std::string, std::vector<double>> read_checkpoint(const Communicator& communicator,
-                                                           const DistributedMesh& mesh, const std::string& path,
+                                                           const DistributedMesh& mesh,
+                                                           const std::string& path,
                                                            const std::vector<std::string>& names,
                                                            CheckpointInfo& info);
 

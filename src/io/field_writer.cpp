@@ -18,20 +18,25 @@ namespace {
 // Global offsets of variable-length records (cells or boundary faces) from the lengths
 // of the records this rank owns: a sum over ranks of one integer per global record.
 std::vector<double> global_offsets(const Communicator& communicator, long long global_count,
-                                   std::span<const std::int64_t> ids, std::span<const int> lengths) {
+                                   std::span<const std::int64_t> ids,
+                                   std::span<const int> lengths) {
     std::vector<double> offsets(std::size_t(global_count) + 1, 0.0);
-    for (std::size_t i = 0; i < ids.size(); ++i) offsets[std::size_t(ids[i]) + 1] = lengths[i];
+    for (std::size_t i = 0; i < ids.size(); ++i)
+        offsets[std::size_t(ids[i]) + 1] = lengths[i];
     communicator.sum_in_place(std::span<double>(offsets).subspan(1));
-    for (std::size_t i = 1; i < offsets.size(); ++i) offsets[i] += offsets[i - 1];
+    for (std::size_t i = 1; i < offsets.size(); ++i)
+        offsets[i] += offsets[i - 1];
     return offsets;
 }
 
 // Writes one mixed topology: [code, global node ids...] per record at its global place.
-long long write_topology(const Communicator& communicator, const Hdf5File& file, const std::string& name,
-                         long long global_count, std::span<const std::int64_t> ids,
+long long write_topology(const Communicator& communicator, const Hdf5File& file,
+                         const std::string& name, long long global_count,
+                         std::span<const std::int64_t> ids,
                          const std::vector<std::vector<std::int64_t>>& records) {
     std::vector<int> lengths;
-    for (const auto& record : records) lengths.push_back(int(record.size()));
+    for (const auto& record : records)
+        lengths.push_back(int(record.size()));
     const auto offsets = global_offsets(communicator, global_count, ids, lengths);
     std::vector<std::int64_t> positions, values;
     for (std::size_t i = 0; i < records.size(); ++i) {
@@ -48,9 +53,9 @@ long long write_topology(const Communicator& communicator, const Hdf5File& file,
 
 } // namespace
 
-void write_solution(const Communicator& communicator, const DistributedMesh& distributed, const std::string& path,
-                    const std::vector<CellField>& cell_fields, const std::vector<BoundaryField>& boundary_fields,
-                    double time) {
+void write_solution(const Communicator& communicator, const DistributedMesh& distributed,
+                    const std::string& path, const std::vector<CellField>& cell_fields,
+                    const std::vector<BoundaryField>& boundary_fields, double time) {
     const Mesh& mesh = distributed.mesh;
     const bool serial_mesh = mesh.cell_global_ids.empty();
     Hdf5File file(path, Hdf5Mode::create, true);
@@ -63,21 +68,30 @@ void write_solution(const Communicator& communicator, const DistributedMesh& dis
         node_rows.push_back(serial_mesh ? n : mesh.node_global_ids[n]);
         coordinates.insert(coordinates.end(), {mesh.nodes[n].x, mesh.nodes[n].y, mesh.nodes[n].z});
     }
-    file.write_rows<double>("/mesh/nodes", std::size_t(distributed.global_node_count), 3, node_rows, coordinates);
+    file.write_rows<double>("/mesh/nodes", std::size_t(distributed.global_node_count), 3, node_rows,
+                            coordinates);
 
-    auto global_node = [&](Index n) { return serial_mesh ? GlobalIndex(n) : mesh.node_global_ids[n]; };
+    auto global_node = [&](Index n) {
+        return serial_mesh ? GlobalIndex(n) : mesh.node_global_ids[n];
+    };
     const Index owned = mesh.owned_cell_count;
     std::vector<std::int64_t> cell_ids(owned);
     std::vector<std::vector<std::int64_t>> cells(owned);
     for (Index c = 0; c < owned; ++c) {
         cell_ids[c] = serial_mesh ? c : mesh.cell_global_ids[c];
         cells[c].push_back(xdmf_code(mesh.cell_types[c]));
-        for (Index n : mesh.nodes_of_cell(c)) cells[c].push_back(global_node(n));
+        for (Index n : mesh.nodes_of_cell(c))
+            cells[c].push_back(global_node(n));
     }
-    XdmfGrid volume{"volume", distributed.global_cell_count, 0, distributed.global_node_count, "/mesh/topology",
-                    "/mesh/nodes", {}};
-    volume.topology_length =
-        write_topology(communicator, file, "/mesh/topology", distributed.global_cell_count, cell_ids, cells);
+    XdmfGrid volume{"volume",
+                    distributed.global_cell_count,
+                    0,
+                    distributed.global_node_count,
+                    "/mesh/topology",
+                    "/mesh/nodes",
+                    {}};
+    volume.topology_length = write_topology(communicator, file, "/mesh/topology",
+                                            distributed.global_cell_count, cell_ids, cells);
 
     const Index boundary = mesh.boundary_face_count();
     std::vector<std::int64_t> face_ids(boundary);
@@ -86,22 +100,31 @@ void write_solution(const Communicator& communicator, const DistributedMesh& dis
     for (Index b = 0; b < boundary; ++b) {
         const Index f = mesh.interior_face_count + b;
         face_ids[b] = mesh.boundary_face_global_ids[b];
-        faces[b].push_back(mesh.nodes_of_face(f).size() == 3 ? 4 : 5); // XDMF Triangle, Quadrilateral
-        for (Index n : mesh.nodes_of_face(f)) faces[b].push_back(global_node(n));
+        faces[b].push_back(mesh.nodes_of_face(f).size() == 3 ? 4
+                                                             : 5); // XDMF Triangle, Quadrilateral
+        for (Index n : mesh.nodes_of_face(f))
+            faces[b].push_back(global_node(n));
         markers[b] = mesh.face_marker[f];
     }
-    XdmfGrid surface{"boundary", distributed.global_boundary_face_count, 0, distributed.global_node_count,
-                     "/boundary/topology", "/mesh/nodes", {}};
-    surface.topology_length = write_topology(communicator, file, "/boundary/topology",
-                                             distributed.global_boundary_face_count, face_ids, faces);
-    file.write_rows<double>("/boundary/marker", std::size_t(distributed.global_boundary_face_count), 1, face_ids,
-                            markers);
+    XdmfGrid surface{"boundary",
+                     distributed.global_boundary_face_count,
+                     0,
+                     distributed.global_node_count,
+                     "/boundary/topology",
+                     "/mesh/nodes",
+                     {}};
+    surface.topology_length =
+        write_topology(communicator, file, "/boundary/topology",
+                       distributed.global_boundary_face_count, face_ids, faces);
+    file.write_rows<double>("/boundary/marker", std::size_t(distributed.global_boundary_face_count),
+                            1, face_ids, markers);
     surface.attributes.push_back({"marker", "/boundary/marker", 1});
 
     for (const CellField& field : cell_fields) {
         const std::string name = "/cells/" + field.name;
-        file.write_rows<double>(name, std::size_t(distributed.global_cell_count), std::size_t(field.components),
-                                cell_ids, field.values.first(std::size_t(owned) * field.components));
+        file.write_rows<double>(name, std::size_t(distributed.global_cell_count),
+                                std::size_t(field.components), cell_ids,
+                                field.values.first(std::size_t(owned) * field.components));
         volume.attributes.push_back({field.name, name, field.components});
     }
     for (const BoundaryField& field : boundary_fields) {
@@ -115,7 +138,8 @@ void write_solution(const Communicator& communicator, const DistributedMesh& dis
     file.write_strings("/mesh/marker_names", mesh.marker_names); // collective, same on every rank
     file.close();
     if (communicator.is_root())
-        write_xdmf(xdmf_path_for(path), std::filesystem::path(path).filename().string(), time, {volume, surface});
+        write_xdmf(xdmf_path_for(path), std::filesystem::path(path).filename().string(), time,
+                   {volume, surface});
     communicator.barrier();
 }
 

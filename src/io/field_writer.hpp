@@ -22,8 +22,8 @@ struct CellField {
 using BoundaryField = CellField;
 
 // Writes path (".h5") and the XDMF file path with ".xdmf" instead of ".h5".
-void write_solution(const Communicator& communicator, const DistributedMesh& mesh, const std::string& path,
-                    const std::vector<CellField>& cell_fields,
+void write_solution(const Communicator& communicator, const DistributedMesh& mesh,
+                    const std::string& path, const std::vector<CellField>& cell_fields,
                     const std::vector<BoundaryField>& boundary_fields = {}, double time = 0.0);
 
 std::string xdmf_path_for(const std::string& h5_path);

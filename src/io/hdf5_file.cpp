@@ -9,10 +9,18 @@ namespace spinflex {
 namespace {
 
 template <class T> hid_t native_type();
-template <> hid_t native_type<double>() { return H5T_NATIVE_DOUBLE; }
-template <> hid_t native_type<std::int32_t>() { return H5T_NATIVE_INT32; }
-template <> hid_t native_type<std::int64_t>() { return H5T_NATIVE_INT64; }
-template <> hid_t native_type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
+template <> hid_t native_type<double>() {
+    return H5T_NATIVE_DOUBLE;
+}
+template <> hid_t native_type<std::int32_t>() {
+    return H5T_NATIVE_INT32;
+}
+template <> hid_t native_type<std::int64_t>() {
+    return H5T_NATIVE_INT64;
+}
+template <> hid_t native_type<std::uint8_t>() {
+    return H5T_NATIVE_UINT8;
+}
 
 Hdf5Handle dataspace(std::size_t rows, std::size_t columns) {
     const hsize_t dims[2] = {rows, columns};
@@ -36,19 +44,29 @@ void Hdf5Handle::reset() {
     id_ = -1;
 }
 
-Hdf5File::Hdf5File(const std::string& path, Hdf5Mode mode, bool parallel) : path_(path), parallel_(parallel) {
+Hdf5File::Hdf5File(const std::string& path, Hdf5Mode mode, bool parallel)
+    : path_(path), parallel_(parallel) {
     H5Eset_auto(H5E_DEFAULT, nullptr, nullptr); // errors are reported by exceptions
     Hdf5Handle access(parallel ? parallel_file_access() : H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     hid_t id = -1;
-    if (mode == Hdf5Mode::create) id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get());
-    else id = H5Fopen(path.c_str(), mode == Hdf5Mode::read ? H5F_ACC_RDONLY : H5F_ACC_RDWR, access.get());
-    if (id < 0) throw Error(path + ": cannot " + (mode == Hdf5Mode::create ? "create" : "open") + " HDF5 file");
+    if (mode == Hdf5Mode::create)
+        id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get());
+    else
+        id = H5Fopen(path.c_str(), mode == Hdf5Mode::read ? H5F_ACC_RDONLY : H5F_ACC_RDWR,
+                     access.get());
+    if (id < 0)
+        throw Error(path + ": cannot " + (mode == Hdf5Mode::create ? "create" : "open") +
+                    " HDF5 file");
     file_ = Hdf5Handle(id, H5Fclose);
 }
 
-void Hdf5File::fail(const std::string& what) const { throw Error(path_ + ": " + what); }
+void Hdf5File::fail(const std::string& what) const {
+    throw Error(path_ + ": " + what);
+}
 
-void Hdf5File::flush() const { H5Fflush(id(), H5F_SCOPE_GLOBAL); }
+void Hdf5File::flush() const {
+    H5Fflush(id(), H5F_SCOPE_GLOBAL);
+}
 
 bool Hdf5File::exists(const std::string& name) const {
     std::size_t position = 0;
@@ -60,7 +78,8 @@ bool Hdf5File::exists(const std::string& name) const {
 void Hdf5File::create_group(const std::string& name) const {
     Hdf5Handle list(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
     H5Pset_create_intermediate_group(list.get(), 1);
-    Hdf5Handle group(H5Gcreate2(id(), name.c_str(), list.get(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    Hdf5Handle group(H5Gcreate2(id(), name.c_str(), list.get(), H5P_DEFAULT, H5P_DEFAULT),
+                     H5Gclose);
     if (group.get() < 0) fail("cannot create group " + name);
 }
 
@@ -70,11 +89,12 @@ void Hdf5File::write(const std::string& name, std::span<const T> data, std::size
     H5Pset_create_intermediate_group(list.get(), 1);
     const std::size_t rows = columns ? data.size() / columns : 0;
     Hdf5Handle space = dataspace(rows, columns);
-    Hdf5Handle set(H5Dcreate2(id(), name.c_str(), native_type<T>(), space.get(), list.get(), H5P_DEFAULT,
-                              H5P_DEFAULT),
+    Hdf5Handle set(H5Dcreate2(id(), name.c_str(), native_type<T>(), space.get(), list.get(),
+                              H5P_DEFAULT, H5P_DEFAULT),
                    H5Dclose);
     if (set.get() < 0) fail("cannot create dataset " + name);
-    if (!data.empty() && H5Dwrite(set.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
+    if (!data.empty() &&
+        H5Dwrite(set.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
         fail("cannot write dataset " + name);
 }
 
@@ -92,7 +112,8 @@ template <class T> std::vector<T> Hdf5File::read(const std::string& name) const 
     if (set.get() < 0) fail("no dataset " + name);
     Hdf5Handle space(H5Dget_space(set.get()), H5Sclose);
     std::vector<T> data(std::size_t(H5Sget_simple_extent_npoints(space.get())));
-    if (!data.empty() && H5Dread(set.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
+    if (!data.empty() &&
+        H5Dread(set.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
         fail("cannot read dataset " + name);
     return data;
 }
@@ -121,8 +142,8 @@ void Hdf5File::write_rows(const std::string& name, std::size_t global_rows, std:
     Hdf5Handle list(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
     H5Pset_create_intermediate_group(list.get(), 1);
     Hdf5Handle space = dataspace(global_rows, columns);
-    Hdf5Handle set(H5Dcreate2(id(), name.c_str(), native_type<T>(), space.get(), list.get(), H5P_DEFAULT,
-                              H5P_DEFAULT),
+    Hdf5Handle set(H5Dcreate2(id(), name.c_str(), native_type<T>(), space.get(), list.get(),
+                              H5P_DEFAULT, H5P_DEFAULT),
                    H5Dclose);
     if (set.get() < 0) fail("cannot create dataset " + name);
     select_rows(space.get(), rows, columns);
@@ -130,12 +151,14 @@ void Hdf5File::write_rows(const std::string& name, std::size_t global_rows, std:
     Hdf5Handle memory(H5Screate_simple(1, &count, nullptr), H5Sclose);
     if (rows.empty()) H5Sselect_none(memory.get());
     Hdf5Handle transfer(parallel_ ? collective_transfer() : H5Pcreate(H5P_DATASET_XFER), H5Pclose);
-    if (H5Dwrite(set.get(), native_type<T>(), memory.get(), space.get(), transfer.get(), data.data()) < 0)
+    if (H5Dwrite(set.get(), native_type<T>(), memory.get(), space.get(), transfer.get(),
+                 data.data()) < 0)
         fail("cannot write dataset " + name);
 }
 
 template <class T>
-std::vector<T> Hdf5File::read_rows(const std::string& name, std::span<const std::int64_t> rows) const {
+std::vector<T> Hdf5File::read_rows(const std::string& name,
+                                   std::span<const std::int64_t> rows) const {
     Hdf5Handle set(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose);
     if (set.get() < 0) fail("no dataset " + name);
     Hdf5Handle space(H5Dget_space(set.get()), H5Sclose);
@@ -143,14 +166,16 @@ std::vector<T> Hdf5File::read_rows(const std::string& name, std::span<const std:
     const int rank = H5Sget_simple_extent_dims(space.get(), dims, nullptr);
     const std::size_t columns = rank == 2 ? dims[1] : 1;
     for (std::int64_t row : rows)
-        if (row < 0 || hsize_t(row) >= dims[0]) fail("row " + std::to_string(row) + " out of range in " + name);
+        if (row < 0 || hsize_t(row) >= dims[0])
+            fail("row " + std::to_string(row) + " out of range in " + name);
     select_rows(space.get(), rows, columns);
     std::vector<T> data(rows.size() * columns);
     const hsize_t count = data.size();
     Hdf5Handle memory(H5Screate_simple(1, &count, nullptr), H5Sclose);
     if (rows.empty()) H5Sselect_none(memory.get());
     Hdf5Handle transfer(parallel_ ? collective_transfer() : H5Pcreate(H5P_DATASET_XFER), H5Pclose);
-    if (H5Dread(set.get(), native_type<T>(), memory.get(), space.get(), transfer.get(), data.data()) < 0)
+    if (H5Dread(set.get(), native_type<T>(), memory.get(), space.get(), transfer.get(),
+                data.data()) < 0)
         fail("cannot read dataset " + name);
     return data;
 }
@@ -161,63 +186,76 @@ Hdf5Handle open_object(hid_t file, const std::string& object) {
 }
 } // namespace
 
-void Hdf5File::write_attribute(const std::string& object, const std::string& name, double value) const {
+void Hdf5File::write_attribute(const std::string& object, const std::string& name,
+                               double value) const {
     Hdf5Handle target = open_object(id(), object);
     Hdf5Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-    Hdf5Handle attribute(H5Acreate2(target.get(), name.c_str(), H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+    Hdf5Handle attribute(H5Acreate2(target.get(), name.c_str(), H5T_NATIVE_DOUBLE, space.get(),
+                                    H5P_DEFAULT, H5P_DEFAULT),
                          H5Aclose);
     if (attribute.get() < 0 || H5Awrite(attribute.get(), H5T_NATIVE_DOUBLE, &value) < 0)
         fail("cannot write attribute " + object + ":" + name);
 }
 
-void Hdf5File::write_attribute(const std::string& object, const std::string& name, long long value) const {
+void Hdf5File::write_attribute(const std::string& object, const std::string& name,
+                               long long value) const {
     Hdf5Handle target = open_object(id(), object);
     Hdf5Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-    Hdf5Handle attribute(H5Acreate2(target.get(), name.c_str(), H5T_NATIVE_LLONG, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+    Hdf5Handle attribute(H5Acreate2(target.get(), name.c_str(), H5T_NATIVE_LLONG, space.get(),
+                                    H5P_DEFAULT, H5P_DEFAULT),
                          H5Aclose);
     if (attribute.get() < 0 || H5Awrite(attribute.get(), H5T_NATIVE_LLONG, &value) < 0)
         fail("cannot write attribute " + object + ":" + name);
 }
 
-void Hdf5File::write_attribute(const std::string& object, const std::string& name, const std::string& value) const {
+void Hdf5File::write_attribute(const std::string& object, const std::string& name,
+                               const std::string& value) const {
     Hdf5Handle target = open_object(id(), object);
     Hdf5Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(type.get(), std::max<std::size_t>(value.size(), 1));
     Hdf5Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-    Hdf5Handle attribute(H5Acreate2(target.get(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                         H5Aclose);
+    Hdf5Handle attribute(
+        H5Acreate2(target.get(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+        H5Aclose);
     std::string padded = value.empty() ? std::string(1, '\0') : value;
     if (attribute.get() < 0 || H5Awrite(attribute.get(), type.get(), padded.data()) < 0)
         fail("cannot write attribute " + object + ":" + name);
 }
 
 double Hdf5File::read_double_attribute(const std::string& object, const std::string& name) const {
-    Hdf5Handle attribute(H5Aopen_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    Hdf5Handle attribute(
+        H5Aopen_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
     double value = 0.0;
     if (attribute.get() < 0 || H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, &value) < 0)
         fail("missing attribute " + object + ":" + name);
     return value;
 }
 
-long long Hdf5File::read_integer_attribute(const std::string& object, const std::string& name) const {
-    Hdf5Handle attribute(H5Aopen_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+long long Hdf5File::read_integer_attribute(const std::string& object,
+                                           const std::string& name) const {
+    Hdf5Handle attribute(
+        H5Aopen_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
     long long value = 0;
     if (attribute.get() < 0 || H5Aread(attribute.get(), H5T_NATIVE_LLONG, &value) < 0)
         fail("missing attribute " + object + ":" + name);
     return value;
 }
 
-std::string Hdf5File::read_string_attribute(const std::string& object, const std::string& name) const {
-    Hdf5Handle attribute(H5Aopen_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+std::string Hdf5File::read_string_attribute(const std::string& object,
+                                            const std::string& name) const {
+    Hdf5Handle attribute(
+        H5Aopen_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
     if (attribute.get() < 0) fail("missing attribute " + object + ":" + name);
     Hdf5Handle type(H5Aget_type(attribute.get()), H5Tclose);
     std::string value(H5Tget_size(type.get()), '\0');
-    if (H5Aread(attribute.get(), type.get(), value.data()) < 0) fail("cannot read attribute " + name);
+    if (H5Aread(attribute.get(), type.get(), value.data()) < 0)
+        fail("cannot read attribute " + name);
     value.resize(value.find('\0') == std::string::npos ? value.size() : value.find('\0'));
     return value;
 }
 
-void Hdf5File::write_strings(const std::string& name, const std::vector<std::string>& values) const {
+void Hdf5File::write_strings(const std::string& name,
+                             const std::vector<std::string>& values) const {
     // Stored as one NUL-separated byte array: simple to read from C++ and h5py alike.
     std::vector<std::uint8_t> bytes;
     for (const std::string& value : values) {
@@ -232,18 +270,22 @@ std::vector<std::string> Hdf5File::read_strings(const std::string& name) const {
     std::vector<std::string> values;
     std::string current;
     for (std::uint8_t byte : bytes) {
-        if (byte == 0) values.push_back(std::move(current)), current.clear();
-        else current.push_back(char(byte));
+        if (byte == 0)
+            values.push_back(std::move(current)), current.clear();
+        else
+            current.push_back(char(byte));
     }
     return values;
 }
 
-#define SPINFLEX_INSTANTIATE(T)                                                                        \
-    template void Hdf5File::write<T>(const std::string&, std::span<const T>, std::size_t) const;      \
-    template std::vector<T> Hdf5File::read<T>(const std::string&) const;                               \
-    template void Hdf5File::write_rows<T>(const std::string&, std::size_t, std::size_t,                \
-                                          std::span<const std::int64_t>, std::span<const T>) const;   \
-    template std::vector<T> Hdf5File::read_rows<T>(const std::string&, std::span<const std::int64_t>) const;
+#define SPINFLEX_INSTANTIATE(T)                                                                    \
+    template void Hdf5File::write<T>(const std::string&, std::span<const T>, std::size_t) const;   \
+    template std::vector<T> Hdf5File::read<T>(const std::string&) const;                           \
+    template void Hdf5File::write_rows<T>(const std::string&, std::size_t, std::size_t,            \
+                                          std::span<const std::int64_t>, std::span<const T>)       \
+        const;                                                                                     \
+    template std::vector<T> Hdf5File::read_rows<T>(const std::string&,                             \
+                                                   std::span<const std::int64_t>) const;
 SPINFLEX_INSTANTIATE(double)
 SPINFLEX_INSTANTIATE(std::int32_t)
 SPINFLEX_INSTANTIATE(std::int64_t)

@@ -4,7 +4,8 @@
 
 namespace spinflex {
 
-TimeHistory::TimeHistory(const Hdf5File& file, const std::string& name, const std::vector<std::string>& columns)
+TimeHistory::TimeHistory(const Hdf5File& file, const std::string& name,
+                         const std::vector<std::string>& columns)
     : file_(file), name_(name), columns_(columns.size()) {
     if (columns.empty()) throw Error("time history " + name + " needs at least one column");
     if (file.exists(name)) {
@@ -21,34 +22,38 @@ TimeHistory::TimeHistory(const Hdf5File& file, const std::string& name, const st
     H5Pset_chunk(properties.get(), 2, chunk);
     Hdf5Handle links(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
     H5Pset_create_intermediate_group(links.get(), 1);
-    Hdf5Handle set(H5Dcreate2(file.id(), name.c_str(), H5T_NATIVE_DOUBLE, space.get(), links.get(), properties.get(),
-                              H5P_DEFAULT),
+    Hdf5Handle set(H5Dcreate2(file.id(), name.c_str(), H5T_NATIVE_DOUBLE, space.get(), links.get(),
+                              properties.get(), H5P_DEFAULT),
                    H5Dclose);
     if (set.get() < 0) throw Error(file.path() + ": cannot create time history " + name);
     std::string names;
-    for (const std::string& column : columns) names += (names.empty() ? "" : ",") + column;
+    for (const std::string& column : columns)
+        names += (names.empty() ? "" : ",") + column;
     set.reset();
     file.write_attribute(name, "columns", names);
 }
 
 void TimeHistory::append(std::span<const double> row) {
     if (row.size() != columns_)
-        throw Error("time history " + name_ + ": row of " + std::to_string(row.size()) + " values, expected " +
-                    std::to_string(columns_));
+        throw Error("time history " + name_ + ": row of " + std::to_string(row.size()) +
+                    " values, expected " + std::to_string(columns_));
     Hdf5Handle set(H5Dopen2(file_.id(), name_.c_str(), H5P_DEFAULT), H5Dclose);
     const hsize_t new_dims[2] = {rows_ + 1, columns_};
-    if (H5Dset_extent(set.get(), new_dims) < 0) throw Error(file_.path() + ": cannot extend " + name_);
+    if (H5Dset_extent(set.get(), new_dims) < 0)
+        throw Error(file_.path() + ": cannot extend " + name_);
     Hdf5Handle space(H5Dget_space(set.get()), H5Sclose);
     const hsize_t start[2] = {rows_, 0}, count[2] = {1, columns_};
     H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
     Hdf5Handle memory(H5Screate_simple(2, count, nullptr), H5Sclose);
-    if (H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, memory.get(), space.get(), H5P_DEFAULT, row.data()) < 0)
+    if (H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, memory.get(), space.get(), H5P_DEFAULT, row.data()) <
+        0)
         throw Error(file_.path() + ": cannot append to " + name_);
     ++rows_;
     file_.flush();
 }
 
-std::vector<double> read_history(const Hdf5File& file, const std::string& name, std::size_t& columns) {
+std::vector<double> read_history(const Hdf5File& file, const std::string& name,
+                                 std::size_t& columns) {
     const auto shape = file.shape(name);
     columns = shape.size() == 2 ? shape[1] : 1;
     return file.read<double>(name);

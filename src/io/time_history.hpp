@@ -15,7 +15,8 @@ class TimeHistory {
   public:
     // Creates the dataset (with a "columns" attribute naming each column) or, when it
     // exists, continues it (restart): existing rows are kept.
-    TimeHistory(const Hdf5File& file, const std::string& name, const std::vector<std::string>& columns);
+    TimeHistory(const Hdf5File& file, const std::string& name,
+                const std::vector<std::string>& columns);
     void append(std::span<const double> row);
     std::size_t rows() const { return rows_; }
 
@@ -25,6 +26,7 @@ class TimeHistory {
     std::size_t columns_ = 0, rows_ = 0;
 };
 
-std::vector<double> read_history(const Hdf5File& file, const std::string& name, std::size_t& columns);
+std::vector<double> read_history(const Hdf5File& file, const std::string& name,
+                                 std::size_t& columns);
 
 } // namespace spinflex

@@ -6,7 +6,8 @@
 
 namespace spinflex {
 
-void write_xdmf(const std::string& path, const std::string& h5, double time, const std::vector<XdmfGrid>& grids) {
+void write_xdmf(const std::string& path, const std::string& h5, double time,
+                const std::vector<XdmfGrid>& grids) {
     std::ofstream out(path);
     if (!out) throw Error(path + ": cannot write XDMF file");
     out.precision(17);
@@ -14,11 +15,12 @@ void write_xdmf(const std::string& path, const std::string& h5, double time, con
     auto item = [&](long long rows, int columns, const char* type, const std::string& dataset) {
         out << "  <DataItem Dimensions=\"" << rows;
         if (columns > 1) out << ' ' << columns;
-        out << "\" NumberType=\"" << type << "\" Precision=\"8\" Format=\"HDF\">" << h5 << ':' << dataset
-            << "</DataItem>\n";
+        out << "\" NumberType=\"" << type << "\" Precision=\"8\" Format=\"HDF\">" << h5 << ':'
+            << dataset << "</DataItem>\n";
     };
     for (const XdmfGrid& grid : grids) {
-        out << "<Grid Name=\"" << grid.name << "\" GridType=\"Uniform\">\n<Time Value=\"" << time << "\"/>\n";
+        out << "<Grid Name=\"" << grid.name << "\" GridType=\"Uniform\">\n<Time Value=\"" << time
+            << "\"/>\n";
         out << "<Topology TopologyType=\"Mixed\" NumberOfElements=\"" << grid.elements << "\">\n";
         item(grid.topology_length, 1, "Int", grid.topology_dataset);
         out << "</Topology>\n<Geometry GeometryType=\"XYZ\">\n";

@@ -15,8 +15,8 @@ constexpr LocalFace quad(int a, int b, int c, int d) {
 constexpr LocalFace tetrahedron_faces[] = {tri(0, 2, 1), tri(0, 1, 3), tri(1, 2, 3), tri(0, 3, 2)};
 constexpr LocalFace pyramid_faces[] = {quad(0, 3, 2, 1), tri(0, 1, 4), tri(1, 2, 4), tri(2, 3, 4),
                                        tri(3, 0, 4)};
-constexpr LocalFace prism_faces[] = {tri(0, 2, 1), tri(3, 4, 5), quad(0, 1, 4, 3),
-                                     quad(1, 2, 5, 4), quad(2, 0, 3, 5)};
+constexpr LocalFace prism_faces[] = {tri(0, 2, 1), tri(3, 4, 5), quad(0, 1, 4, 3), quad(1, 2, 5, 4),
+                                     quad(2, 0, 3, 5)};
 constexpr LocalFace hexahedron_faces[] = {quad(0, 3, 2, 1), quad(4, 5, 6, 7), quad(0, 1, 5, 4),
                                           quad(1, 2, 6, 5), quad(2, 3, 7, 6), quad(3, 0, 4, 7)};
 
@@ -29,10 +29,14 @@ int node_count(CellType type) {
 
 std::span<const LocalFace> local_faces(CellType type) {
     switch (type) {
-    case CellType::tetrahedron: return tetrahedron_faces;
-    case CellType::pyramid: return pyramid_faces;
-    case CellType::prism: return prism_faces;
-    case CellType::hexahedron: return hexahedron_faces;
+    case CellType::tetrahedron:
+        return tetrahedron_faces;
+    case CellType::pyramid:
+        return pyramid_faces;
+    case CellType::prism:
+        return prism_faces;
+    case CellType::hexahedron:
+        return hexahedron_faces;
     }
     return {};
 }

@@ -21,17 +21,22 @@ void MeshInput::add_boundary_face(Index marker, std::initializer_list<Index> fac
 }
 
 namespace {
-template <class T> std::size_t bytes(const std::vector<T>& v) { return v.capacity() * sizeof(T); }
+template <class T> std::size_t bytes(const std::vector<T>& v) {
+    return v.capacity() * sizeof(T);
+}
 } // namespace
 
 std::size_t Mesh::memory_bytes() const {
-    std::size_t total = bytes(nodes) + bytes(cell_types) + bytes(cell_node_offsets) + bytes(cell_nodes) +
-                        bytes(cell_global_ids) + bytes(node_global_ids) + bytes(cell_owner_rank) +
-                        bytes(node_owner_rank) + bytes(face_node_offsets) + bytes(face_nodes) + bytes(face_owner) +
-                        bytes(face_neighbour) + bytes(face_marker) + bytes(face_area_vector) + bytes(face_centroid) +
-                        bytes(boundary_face_global_ids) + bytes(cell_volume) + bytes(cell_centroid) +
-                        bytes(cell_face_offsets) + bytes(cell_faces) + bytes(node_cell_offsets) + bytes(node_cells);
-    for (const std::string& name : marker_names) total += name.capacity();
+    std::size_t total = bytes(nodes) + bytes(cell_types) + bytes(cell_node_offsets) +
+                        bytes(cell_nodes) + bytes(cell_global_ids) + bytes(node_global_ids) +
+                        bytes(cell_owner_rank) + bytes(node_owner_rank) + bytes(face_node_offsets) +
+                        bytes(face_nodes) + bytes(face_owner) + bytes(face_neighbour) +
+                        bytes(face_marker) + bytes(face_area_vector) + bytes(face_centroid) +
+                        bytes(boundary_face_global_ids) + bytes(cell_volume) +
+                        bytes(cell_centroid) + bytes(cell_face_offsets) + bytes(cell_faces) +
+                        bytes(node_cell_offsets) + bytes(node_cells);
+    for (const std::string& name : marker_names)
+        total += name.capacity();
     return total;
 }
 
@@ -84,7 +89,8 @@ void append_faces(Mesh& mesh, std::vector<FaceRecord>& records) {
         const CellType type = mesh.cell_types[record.owner];
         const LocalFace& local = local_faces(type)[record.local_face];
         const auto cell = mesh.nodes_of_cell(record.owner);
-        for (int i = 0; i < local.node_count; ++i) mesh.face_nodes.push_back(cell[local.nodes[i]]);
+        for (int i = 0; i < local.node_count; ++i)
+            mesh.face_nodes.push_back(cell[local.nodes[i]]);
         mesh.face_node_offsets.push_back(Index(mesh.face_nodes.size()));
         mesh.face_owner.push_back(record.owner);
         mesh.face_neighbour.push_back(record.neighbour);
@@ -110,12 +116,14 @@ void build_cell_faces(Mesh& mesh) {
 
 void build_node_cells(Mesh& mesh) {
     std::vector<Index> count(mesh.node_count() + 1, 0);
-    for (Index node : mesh.cell_nodes) ++count[node + 1];
+    for (Index node : mesh.cell_nodes)
+        ++count[node + 1];
     std::partial_sum(count.begin(), count.end(), count.begin());
     mesh.node_cell_offsets = count;
     mesh.node_cells.assign(count.back(), 0);
     for (Index c = 0; c < mesh.cell_count(); ++c)
-        for (Index node : mesh.nodes_of_cell(c)) mesh.node_cells[count[node]++] = c;
+        for (Index node : mesh.nodes_of_cell(c))
+            mesh.node_cells[count[node]++] = c;
 }
 
 } // namespace
@@ -134,7 +142,8 @@ void build_connectivity(Mesh& mesh, const std::vector<Index>& boundary_offsets,
         const auto faces = local_faces(mesh.cell_types[c]);
         for (std::size_t lf = 0; lf < faces.size(); ++lf) {
             Index nodes[4];
-            for (int i = 0; i < faces[lf].node_count; ++i) nodes[i] = cell[faces[lf].nodes[i]];
+            for (int i = 0; i < faces[lf].node_count; ++i)
+                nodes[i] = cell[faces[lf].nodes[i]];
             entries.push_back({make_key(nodes, faces[lf].node_count), c, std::uint8_t(lf)});
         }
     }
@@ -152,19 +161,21 @@ void build_connectivity(Mesh& mesh, const std::vector<Index>& boundary_offsets,
     for (Index b = 1; b < boundary_count; ++b)
         if (boundary_keys[b].first == boundary_keys[b - 1].first)
             throw input_error(source, 0,
-                              "boundary face with nodes " + describe_nodes(mesh, boundary_keys[b].first) +
-                                  " is given twice");
+                              "boundary face with nodes " +
+                                  describe_nodes(mesh, boundary_keys[b].first) + " is given twice");
     std::vector<char> boundary_used(boundary_count, 0);
 
     std::vector<FaceRecord> interior, boundary;
     interior.reserve(entries.size() / 2 + 1);
     for (std::size_t i = 0; i < entries.size();) {
         std::size_t j = i + 1;
-        while (j < entries.size() && entries[j].key == entries[i].key) ++j;
+        while (j < entries.size() && entries[j].key == entries[i].key)
+            ++j;
         const CellFaceEntry& first = entries[i];
         const bool first_owned = first.cell < mesh.owned_cell_count;
         if (j - i == 2) {
-            if (first_owned) interior.push_back({first.cell, entries[i + 1].cell, -1, first.local_face});
+            if (first_owned)
+                interior.push_back({first.cell, entries[i + 1].cell, -1, first.local_face});
         } else if (j - i == 1) {
             auto it = std::lower_bound(boundary_keys.begin(), boundary_keys.end(),
                                        std::make_pair(first.key, Index(-1)));
@@ -172,18 +183,21 @@ void build_connectivity(Mesh& mesh, const std::vector<Index>& boundary_offsets,
             if (on_marker) {
                 boundary_used[it->second] = 1;
                 if (first_owned)
-                    boundary.push_back({first.cell, -1, boundary_markers[it->second], first.local_face, it->second});
+                    boundary.push_back({first.cell, -1, boundary_markers[it->second],
+                                        first.local_face, it->second});
             } else if (first_owned) {
-                throw input_error(source, 0,
-                                  "face with nodes " + describe_nodes(mesh, first.key) + " of cell " +
-                                      std::to_string(global_cell_id(mesh, first.cell) + 1) +
-                                      " is neither shared with another cell nor on a boundary marker "
-                                      "(missing marker section or a hole in the mesh)");
+                throw input_error(
+                    source, 0,
+                    "face with nodes " + describe_nodes(mesh, first.key) + " of cell " +
+                        std::to_string(global_cell_id(mesh, first.cell) + 1) +
+                        " is neither shared with another cell nor on a boundary marker "
+                        "(missing marker section or a hole in the mesh)");
             }
         } else {
             throw input_error(source, 0,
-                              "face with nodes " + describe_nodes(mesh, first.key) + " is shared by " +
-                                  std::to_string(j - i) + " cells (expected at most 2)");
+                              "face with nodes " + describe_nodes(mesh, first.key) +
+                                  " is shared by " + std::to_string(j - i) +
+                                  " cells (expected at most 2)");
         }
         i = j;
     }
@@ -193,16 +207,18 @@ void build_connectivity(Mesh& mesh, const std::vector<Index>& boundary_offsets,
             FaceKey key = make_key(&boundary_nodes[boundary_offsets[b]],
                                    boundary_offsets[b + 1] - boundary_offsets[b]);
             throw input_error(source, 0,
-                              "boundary face with nodes " + describe_nodes(mesh, key) + " on marker '" +
-                                  mesh.marker_names[boundary_markers[b]] + "' is not a face of any cell");
+                              "boundary face with nodes " + describe_nodes(mesh, key) +
+                                  " on marker '" + mesh.marker_names[boundary_markers[b]] +
+                                  "' is not a face of any cell");
         }
 
     // Faces in the order the loops want: interior by owner cell, boundary by marker.
     std::stable_sort(interior.begin(), interior.end(),
                      [](const FaceRecord& a, const FaceRecord& b) { return a.owner < b.owner; });
-    std::stable_sort(boundary.begin(), boundary.end(), [](const FaceRecord& a, const FaceRecord& b) {
-        return a.marker < b.marker || (a.marker == b.marker && a.owner < b.owner);
-    });
+    std::stable_sort(boundary.begin(), boundary.end(),
+                     [](const FaceRecord& a, const FaceRecord& b) {
+                         return a.marker < b.marker || (a.marker == b.marker && a.owner < b.owner);
+                     });
     mesh.face_node_offsets.assign(1, 0);
     mesh.face_nodes.clear();
     mesh.face_owner.clear();
@@ -230,7 +246,8 @@ void compute_geometry(Mesh& mesh) {
     for (Index c = 0; c < cells; ++c) {
         Vec3 sum;
         const auto cell = mesh.nodes_of_cell(c);
-        for (Index node : cell) sum += mesh.nodes[node];
+        for (Index node : cell)
+            sum += mesh.nodes[node];
         reference[c] = sum * (1.0 / double(cell.size()));
     }
     mesh.face_area_vector.assign(faces, Vec3{});
@@ -264,7 +281,8 @@ void compute_geometry(Mesh& mesh) {
         double total_area = 0.0;
         const auto& x = mesh.nodes;
         if (face.size() == 3) {
-            add_triangle(f, x[face[0]], x[face[1]], x[face[2]], area, weighted_centroid, total_area);
+            add_triangle(f, x[face[0]], x[face[1]], x[face[2]], area, weighted_centroid,
+                         total_area);
         } else {
             // A quadrilateral is split into four triangles about the mean of its nodes:
             // the split depends on the face only, so both cells see the same surface
@@ -275,8 +293,8 @@ void compute_geometry(Mesh& mesh) {
                              total_area);
         }
         mesh.face_area_vector[f] = area;
-        mesh.face_centroid[f] = total_area > 0.0 ? weighted_centroid * (1.0 / total_area)
-                                                 : x[face[0]];
+        mesh.face_centroid[f] =
+            total_area > 0.0 ? weighted_centroid * (1.0 / total_area) : x[face[0]];
     }
     mesh.cell_centroid.assign(cells, Vec3{});
     for (Index c = 0; c < cells; ++c)

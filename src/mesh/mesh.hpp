@@ -52,7 +52,7 @@ struct Mesh {
     std::vector<std::string> marker_names;
 
     // --- distribution: all cells global/owned when serial ---
-    Index owned_cell_count = 0;            // cells [0, owned) are owned, the rest are ghosts
+    Index owned_cell_count = 0; // cells [0, owned) are owned, the rest are ghosts
     std::vector<GlobalIndex> cell_global_ids;
     std::vector<GlobalIndex> node_global_ids;
     std::vector<int> cell_owner_rank;
@@ -61,18 +61,18 @@ struct Mesh {
     // --- faces: interior faces first, then boundary faces ---
     Index interior_face_count = 0;
     std::vector<Index> face_node_offsets{0};
-    std::vector<Index> face_nodes;         // oriented outward from face_owner
-    std::vector<Index> face_owner;         // cell on the side opposite the normal
-    std::vector<Index> face_neighbour;     // -1 on a boundary face
-    std::vector<Index> face_marker;        // -1 on an interior face
-    std::vector<Vec3> face_area_vector;    // m^2, normal times area, owner -> neighbour
+    std::vector<Index> face_nodes;      // oriented outward from face_owner
+    std::vector<Index> face_owner;      // cell on the side opposite the normal
+    std::vector<Index> face_neighbour;  // -1 on a boundary face
+    std::vector<Index> face_marker;     // -1 on an interior face
+    std::vector<Vec3> face_area_vector; // m^2, normal times area, owner -> neighbour
     std::vector<Vec3> face_centroid;
     // Id of each boundary face (index f - interior_face_count) in the serial mesh's
     // boundary-face order, so that boundary fields are written in global numbering.
     std::vector<GlobalIndex> boundary_face_global_ids;
 
     // --- cells ---
-    std::vector<double> cell_volume;       // m^3
+    std::vector<double> cell_volume; // m^3
     std::vector<Vec3> cell_centroid;
     std::vector<Index> cell_face_offsets{0}; // faces of each cell (CSR)
     std::vector<Index> cell_faces;

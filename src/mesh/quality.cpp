@@ -10,8 +10,9 @@
 namespace spinflex {
 
 bool marker_matches(const std::string& marker, const std::string& name) {
-    return marker == name || (marker.size() > name.size() && marker.compare(0, name.size(), name) == 0 &&
-                              marker[name.size()] == '_');
+    return marker == name ||
+           (marker.size() > name.size() && marker.compare(0, name.size(), name) == 0 &&
+            marker[name.size()] == '_');
 }
 
 double marker_area(const Mesh& mesh, const std::string& name) {
@@ -75,7 +76,8 @@ MeshQuality assess(const Mesh& mesh) {
     double angle_sum = 0.0, skew_sum = 0.0;
     for (Index f = 0; f < mesh.interior_face_count; ++f) {
         ++q.interior_faces;
-        const Vec3 d = mesh.cell_centroid[mesh.face_neighbour[f]] - mesh.cell_centroid[mesh.face_owner[f]];
+        const Vec3 d =
+            mesh.cell_centroid[mesh.face_neighbour[f]] - mesh.cell_centroid[mesh.face_owner[f]];
         const Vec3& s = mesh.face_area_vector[f];
         const double cosine = std::clamp(dot(d, s) / (norm(d) * norm(s)), -1.0, 1.0);
         const double angle = std::acos(cosine);
@@ -90,7 +92,8 @@ MeshQuality assess(const Mesh& mesh) {
     q.mean_non_orthogonality = q.interior_faces > 0 ? angle_sum / q.interior_faces : 0.0;
     q.mean_skewness = q.interior_faces > 0 ? skew_sum / q.interior_faces : 0.0;
     q.markers.resize(mesh.marker_names.size());
-    for (std::size_t m = 0; m < mesh.marker_names.size(); ++m) q.markers[m].name = mesh.marker_names[m];
+    for (std::size_t m = 0; m < mesh.marker_names.size(); ++m)
+        q.markers[m].name = mesh.marker_names[m];
     for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
         if (mesh.face_owner[f] >= cells) continue;
         ++q.boundary_faces;
@@ -109,21 +112,26 @@ std::string format_quality(const MeshQuality& q) {
         out += line;
     };
     Index total = 0;
-    for (Index count : q.cells_by_type) total += count;
+    for (Index count : q.cells_by_type)
+        total += count;
     add("cells            %d\n", total);
     for (int t = 0; t < cell_type_count; ++t)
-        if (q.cells_by_type[t] > 0) add("  %-14s %d\n", std::string(name(CellType(t))).c_str(), q.cells_by_type[t]);
+        if (q.cells_by_type[t] > 0)
+            add("  %-14s %d\n", std::string(name(CellType(t))).c_str(), q.cells_by_type[t]);
     add("nodes            %d\n", q.nodes);
     add("faces            %d interior, %d boundary\n", q.interior_faces, q.boundary_faces);
     add("markers          %zu\n", q.markers.size());
     for (const MarkerSummary& marker : q.markers)
-        add("  %-20s %8d faces  area %.6e m^2\n", marker.name.c_str(), marker.face_count, marker.area);
-    add("volume           total %.9e m^3, min %.3e (cell %d), max %.3e\n", q.total_volume, q.min_volume,
-        q.min_volume_cell + 1, q.max_volume);
-    add("non-positive     %d cells %s\n", q.non_positive_cells, q.non_positive_cells ? "FAILED" : "ok");
+        add("  %-20s %8d faces  area %.6e m^2\n", marker.name.c_str(), marker.face_count,
+            marker.area);
+    add("volume           total %.9e m^3, min %.3e (cell %d), max %.3e\n", q.total_volume,
+        q.min_volume, q.min_volume_cell + 1, q.max_volume);
+    add("non-positive     %d cells %s\n", q.non_positive_cells,
+        q.non_positive_cells ? "FAILED" : "ok");
     add("closure          max |sum S|/sum|S| = %.2e %s\n", q.max_closure_error,
         q.max_closure_error < 1e-12 ? "ok" : "FAILED");
-    add("non-orthogonality max %.1f deg, mean %.1f deg\n", q.max_non_orthogonality * 180.0 / constants::pi,
+    add("non-orthogonality max %.1f deg, mean %.1f deg\n",
+        q.max_non_orthogonality * 180.0 / constants::pi,
         q.mean_non_orthogonality * 180.0 / constants::pi);
     add("face skewness    max %.2f, mean %.3f\n", q.max_skewness, q.mean_skewness);
     add("aspect ratio     max %.1f, mean %.2f\n", q.max_aspect_ratio, q.mean_aspect_ratio);

@@ -56,7 +56,8 @@ std::string_view TextCursor::peek_token() {
 
 std::string_view TextCursor::rest_of_line() {
     const std::size_t begin = position_;
-    while (position_ < text_.size() && text_[position_] != '\n') ++position_;
+    while (position_ < text_.size() && text_[position_] != '\n')
+        ++position_;
     std::string_view line = std::string_view(text_).substr(begin, position_ - begin);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     return line;
@@ -94,7 +95,9 @@ void TextCursor::expect(std::string_view keyword) {
         fail("expected '" + std::string(keyword) + "', found '" + std::string(found) + "'");
 }
 
-void TextCursor::fail(const std::string& message) const { throw input_error(file_, line_, message); }
+void TextCursor::fail(const std::string& message) const {
+    throw input_error(file_, line_, message);
+}
 
 void TextCursor::fail_binary(const std::string& message) const {
     throw binary_input_error(file_, offset(), message);

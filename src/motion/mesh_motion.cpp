@@ -13,7 +13,9 @@ namespace spinflex {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+double seconds_since(Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
 
 bool matches_any(const std::string& marker, const std::vector<std::string>& names) {
     for (const std::string& name : names)
@@ -26,7 +28,8 @@ std::vector<Index> nodes_on_markers(const Mesh& mesh, const std::vector<std::str
     std::vector<Index> nodes;
     for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f)
         if (matches_any(mesh.marker_names[mesh.face_marker[f]], names))
-            for (Index n : mesh.nodes_of_face(f)) nodes.push_back(n);
+            for (Index n : mesh.nodes_of_face(f))
+                nodes.push_back(n);
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
     return nodes;
@@ -34,9 +37,11 @@ std::vector<Index> nodes_on_markers(const Mesh& mesh, const std::vector<std::str
 
 // Global ids of the nodes every rank found on the markers (a node on a marker face of
 // a ghost cell is known to its rank only through this).
-std::unordered_set<GlobalIndex> global_set(const Communicator& c, const Mesh& mesh, const std::vector<Index>& local) {
+std::unordered_set<GlobalIndex> global_set(const Communicator& c, const Mesh& mesh,
+                                           const std::vector<Index>& local) {
     std::vector<std::int64_t> ids;
-    for (Index n : local) ids.push_back(mesh.node_global_ids[n]);
+    for (Index n : local)
+        ids.push_back(mesh.node_global_ids[n]);
     const auto all = c.all_gather(ids);
     return {all.begin(), all.end()};
 }
@@ -50,7 +55,8 @@ double smooth_blend_factor(double distance, double inner, double outer) {
 
 } // namespace
 
-MeshMotion::MeshMotion(const Communicator& communicator, DistributedMesh& distributed, MeshMotionSettings settings)
+MeshMotion::MeshMotion(const Communicator& communicator, DistributedMesh& distributed,
+                       MeshMotionSettings settings)
     : communicator_(communicator), distributed_(distributed), settings_(std::move(settings)) {
     Mesh& mesh = distributed_.mesh;
     initial_ = mesh.nodes;
@@ -68,14 +74,18 @@ MeshMotion::MeshMotion(const Communicator& communicator, DistributedMesh& distri
     static_node_.assign(nodes, 0);
     const auto static_local = nodes_on_markers(mesh, settings_.static_markers);
     const auto static_ids = global_set(communicator_, mesh, static_local);
-    for (Index n = 0; n < nodes; ++n) static_node_[n] = static_ids.count(mesh.node_global_ids[n]) > 0;
+    for (Index n = 0; n < nodes; ++n)
+        static_node_[n] = static_ids.count(mesh.node_global_ids[n]) > 0;
     // Blend towards the static boundaries: factor smoothstep(d_s / (d_w + d_s)), 1 on the
     // wall and 0 on a static boundary, whatever the distance between them.
     std::vector<double> static_coordinates;
-    for (Index n : static_local) static_coordinates.insert(static_coordinates.end(), {initial_[n].x, initial_[n].y, initial_[n].z});
+    for (Index n : static_local)
+        static_coordinates.insert(static_coordinates.end(),
+                                  {initial_[n].x, initial_[n].y, initial_[n].z});
     const auto all_static = communicator_.all_gather(static_coordinates);
     std::vector<Vec3> static_points;
-    for (std::size_t k = 0; k + 2 < all_static.size(); k += 3) static_points.push_back({all_static[k], all_static[k + 1], all_static[k + 2]});
+    for (std::size_t k = 0; k + 2 < all_static.size(); k += 3)
+        static_points.push_back({all_static[k], all_static[k + 1], all_static[k + 2]});
     const PointGrid static_grid(static_points, settings_.blend_outer_m);
     for (Index n = 0; n < nodes; ++n) {
         if (blend_[n] == 0.0 || static_points.empty()) continue;
@@ -115,7 +125,8 @@ void MeshMotion::gather_wall_points() {
         ids.push_back(mesh.node_global_ids[n]);
         coordinates.insert(coordinates.end(), {initial_[n].x, initial_[n].y, initial_[n].z});
     }
-    const auto counts = communicator_.all_gather(std::vector<std::int32_t>{std::int32_t(ids.size())});
+    const auto counts =
+        communicator_.all_gather(std::vector<std::int32_t>{std::int32_t(ids.size())});
     const auto all_ids = communicator_.all_gather(ids);
     const auto all_coordinates = communicator_.all_gather(coordinates);
     // The global wall set, in ascending global id: the same on every rank.
@@ -124,7 +135,8 @@ void MeshMotion::gather_wall_points() {
     sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
     global_wall_count_ = int(sorted.size());
     std::unordered_map<std::int64_t, int> index_of;
-    for (int i = 0; i < global_wall_count_; ++i) index_of.emplace(sorted[i], i);
+    for (int i = 0; i < global_wall_count_; ++i)
+        index_of.emplace(sorted[i], i);
     std::vector<Vec3> points(global_wall_count_);
     std::vector<int> contributor(global_wall_count_, -1);
     gather_order_.clear();
@@ -157,14 +169,16 @@ void MeshMotion::gather_wall_points() {
     wall_distance_.assign(mesh.node_count(), 0.0);
     for (Index n = 0; n < mesh.node_count(); ++n) {
         wall_distance_[n] = grid.nearest_distance(initial_[n], settings_.blend_outer_m);
-        blend_[n] = smooth_blend_factor(wall_distance_[n], settings_.blend_inner_m, settings_.blend_outer_m);
+        blend_[n] = smooth_blend_factor(wall_distance_[n], settings_.blend_inner_m,
+                                        settings_.blend_outer_m);
     }
     rbf_ = std::make_unique<RbfInterpolation>(std::move(points), settings_.rbf);
 }
 
 std::vector<Vec3> MeshMotion::gather_wall_displacements(std::span<const Vec3> local) const {
     std::vector<double> mine;
-    for (int slot : contributed_) mine.insert(mine.end(), {local[slot].x, local[slot].y, local[slot].z});
+    for (int slot : contributed_)
+        mine.insert(mine.end(), {local[slot].x, local[slot].y, local[slot].z});
     const auto all = communicator_.all_gather(mine);
     std::vector<Vec3> result(global_wall_count_);
     for (std::size_t k = 0; k < gather_order_.size(); ++k)
@@ -174,8 +188,9 @@ std::vector<Vec3> MeshMotion::gather_wall_displacements(std::span<const Vec3> lo
 
 MotionReport MeshMotion::update(double time, std::span<const Vec3> wall_displacements) {
     if (wall_displacements.size() != wall_nodes_.size())
-        throw Error("mesh motion: " + std::to_string(wall_displacements.size()) + " wall displacements for " +
-                    std::to_string(wall_nodes_.size()) + " wall nodes");
+        throw Error("mesh motion: " + std::to_string(wall_displacements.size()) +
+                    " wall displacements for " + std::to_string(wall_nodes_.size()) +
+                    " wall nodes");
     MotionReport report;
     auto start = Clock::now();
     const std::vector<Vec3> wall = gather_wall_displacements(wall_displacements);
@@ -190,9 +205,10 @@ MotionReport MeshMotion::update(double time, std::span<const Vec3> wall_displace
         report.seconds_solve = seconds_since(start);
         if (report.max_wall_error > settings_.rbf.tolerance) {
             if (communicator_.is_root())
-                std::printf("mesh motion: t = %.6g s: wall error %.3e of the support set exceeds %.1e, "
-                            "re-selecting support points\n",
-                            time, report.max_wall_error, settings_.rbf.tolerance);
+                std::printf(
+                    "mesh motion: t = %.6g s: wall error %.3e of the support set exceeds %.1e, "
+                    "re-selecting support points\n",
+                    time, report.max_wall_error, settings_.rbf.tolerance);
             start = Clock::now();
             const SelectionReport selection = rbf_->select(wall);
             report.selection_iterations = selection.iterations;
@@ -210,8 +226,10 @@ MotionReport MeshMotion::update(double time, std::span<const Vec3> wall_displace
     previous_displacements_ = displacements_;
     for (Index n = 0; n < nodes; ++n) {
         Vec3 d;
-        if (node_wall_index_[n] >= 0) d = wall[node_wall_index_[n]];
-        else if (!static_node_[n] && blend_[n] > 0.0) d = rbf_->evaluate(initial_[n]) * blend_[n];
+        if (node_wall_index_[n] >= 0)
+            d = wall[node_wall_index_[n]];
+        else if (!static_node_[n] && blend_[n] > 0.0)
+            d = rbf_->evaluate(initial_[n]) * blend_[n];
         if (static_node_[n]) d = Vec3{};
         const Vec3& normal = sliding_normal_[n];
         if (normal.x != 0.0 || normal.y != 0.0 || normal.z != 0.0) d -= normal * dot(d, normal);
@@ -239,7 +257,8 @@ MotionReport MeshMotion::update(double time, std::span<const Vec3> wall_displace
     }
     // Owners' values everywhere (they are computed identically; this makes it certain).
     distributed_.node_halo.exchange(positions, 3);
-    for (Index n = 0; n < nodes; ++n) mesh.nodes[n] = {positions[3 * n], positions[3 * n + 1], positions[3 * n + 2]};
+    for (Index n = 0; n < nodes; ++n)
+        mesh.nodes[n] = {positions[3 * n], positions[3 * n + 1], positions[3 * n + 2]};
     report.seconds_evaluation = seconds_since(start);
     previous_time_ = time;
     first_update_ = false;
@@ -253,16 +272,21 @@ MotionReport MeshMotion::update(double time, std::span<const Vec3> wall_displace
 
 void MeshMotion::check_quality(MotionReport& report) {
     const Mesh& mesh = distributed_.mesh;
-    double min_volume = std::numeric_limits<double>::max(), min_ratio = std::numeric_limits<double>::max();
+    double min_volume = std::numeric_limits<double>::max(),
+           min_ratio = std::numeric_limits<double>::max();
     Index worst = 0;
     for (Index c = 0; c < mesh.owned_cell_count; ++c) {
         const double ratio = mesh.cell_volume[c] / initial_volume_[c];
         min_volume = std::min(min_volume, mesh.cell_volume[c]);
         if (ratio < min_ratio) min_ratio = ratio, worst = c;
     }
-    const std::vector<double> mine{min_ratio, min_volume, double(mesh.cell_global_ids.empty() ? worst : mesh.cell_global_ids[worst]),
-                                   mesh.cell_centroid[worst].x, mesh.cell_centroid[worst].y,
-                                   mesh.cell_centroid[worst].z};
+    const std::vector<double> mine{
+        min_ratio,
+        min_volume,
+        double(mesh.cell_global_ids.empty() ? worst : mesh.cell_global_ids[worst]),
+        mesh.cell_centroid[worst].x,
+        mesh.cell_centroid[worst].y,
+        mesh.cell_centroid[worst].z};
     const auto all = communicator_.all_gather(mine);
     std::size_t best = 0;
     double global_min_volume = std::numeric_limits<double>::max();
@@ -277,11 +301,13 @@ void MeshMotion::check_quality(MotionReport& report) {
     if (report.min_volume_ratio > settings_.min_volume_ratio && report.min_volume_m3 > 0.0) return;
     if (on_invalid_mesh) on_invalid_mesh(report);
     char message[320];
-    std::snprintf(message, sizeof message,
-                  "mesh motion produced an invalid cell: cell %lld at (%.4f, %.4f, %.4f) m has %.3e of its initial "
-                  "volume (minimum volume %.3e m^3); reduce the deformation or enlarge the support radius",
-                  (long long)report.worst_cell + 1, report.worst_location.x, report.worst_location.y,
-                  report.worst_location.z, report.min_volume_ratio, report.min_volume_m3);
+    std::snprintf(
+        message, sizeof message,
+        "mesh motion produced an invalid cell: cell %lld at (%.4f, %.4f, %.4f) m has %.3e of its "
+        "initial "
+        "volume (minimum volume %.3e m^3); reduce the deformation or enlarge the support radius",
+        (long long)report.worst_cell + 1, report.worst_location.x, report.worst_location.y,
+        report.worst_location.z, report.min_volume_ratio, report.min_volume_m3);
     throw InvalidMeshError(message, report);
 }
 

@@ -31,18 +31,19 @@ struct MeshMotionSettings {
     std::string wall_marker = "wall"; // also covers wall_* markers
     std::vector<std::string> static_markers{"farfield"};
     std::vector<std::string> sliding_markers{"symmetry"};
-    double blend_inner_m = -1.0; // < 0: 0.5 x support radius
-    double blend_outer_m = -1.0; // < 0: support radius
-    Vec3 centre_of_mass_m;       // r_cg0, body frame = inertial frame at t = 0
-    RigidMotion rigid;           // empty: no rigid motion
+    double blend_inner_m = -1.0;   // < 0: 0.5 x support radius
+    double blend_outer_m = -1.0;   // < 0: support radius
+    Vec3 centre_of_mass_m;         // r_cg0, body frame = inertial frame at t = 0
+    RigidMotion rigid;             // empty: no rigid motion
     double min_volume_ratio = 0.0; // a cell below this fraction of its initial volume is invalid
 };
 
 struct MotionReport {
     int support_points = 0, levels = 0, selection_iterations = 0;
     bool reselected = false;
-    double max_wall_error = 0.0;     // relative to max |d|
-    double seconds_selection = 0.0, seconds_solve = 0.0, seconds_evaluation = 0.0, seconds_geometry = 0.0;
+    double max_wall_error = 0.0; // relative to max |d|
+    double seconds_selection = 0.0, seconds_solve = 0.0, seconds_evaluation = 0.0,
+           seconds_geometry = 0.0;
     double min_volume_m3 = 0.0, min_volume_ratio = 0.0;
     GlobalIndex worst_cell = -1;
     Vec3 worst_location;
@@ -50,7 +51,8 @@ struct MotionReport {
 
 class InvalidMeshError : public Error {
   public:
-    InvalidMeshError(const std::string& message, MotionReport report) : Error(message), report_(report) {}
+    InvalidMeshError(const std::string& message, MotionReport report)
+        : Error(message), report_(report) {}
     const MotionReport& report() const { return report_; }
 
   private:
@@ -59,7 +61,8 @@ class InvalidMeshError : public Error {
 
 class MeshMotion {
   public:
-    MeshMotion(const Communicator& communicator, DistributedMesh& mesh, MeshMotionSettings settings);
+    MeshMotion(const Communicator& communicator, DistributedMesh& mesh,
+               MeshMotionSettings settings);
 
     // Local indices of this rank's wall nodes, in the order update() expects.
     const std::vector<Index>& wall_nodes() const { return wall_nodes_; }
@@ -68,7 +71,9 @@ class MeshMotion {
     MotionReport update(double time_s, std::span<const Vec3> wall_displacements);
     // Node velocities (inertial frame) of the last update, m/s.
     const std::vector<Vec3>& node_velocities() const { return velocities_; }
-    const std::vector<Vec3>& node_displacements() const { return displacements_; } // body frame, d(x0, t)
+    const std::vector<Vec3>& node_displacements() const {
+        return displacements_;
+    } // body frame, d(x0, t)
 
     std::function<void(const MotionReport&)> on_invalid_mesh;
 
@@ -83,14 +88,14 @@ class MeshMotion {
     std::vector<Vec3> initial_;
     std::vector<double> initial_volume_;
     std::vector<Index> wall_nodes_;
-    std::vector<int> wall_global_index_;      // per local wall node: index in the global wall set
-    std::vector<int> node_wall_index_;        // per local node: global wall index or -1
+    std::vector<int> wall_global_index_; // per local wall node: index in the global wall set
+    std::vector<int> node_wall_index_;   // per local node: global wall index or -1
     std::vector<char> static_node_;
-    std::vector<Vec3> sliding_normal_;        // per local node: unit normal, zero if not sliding
-    std::vector<double> blend_;               // per local node
-    std::vector<double> wall_distance_;       // per local node, during set-up
-    std::vector<int> contributed_;            // local wall slots this rank sends, in gather order
-    std::vector<int> gather_order_;           // gathered slot -> global wall index
+    std::vector<Vec3> sliding_normal_;  // per local node: unit normal, zero if not sliding
+    std::vector<double> blend_;         // per local node
+    std::vector<double> wall_distance_; // per local node, during set-up
+    std::vector<int> contributed_;      // local wall slots this rank sends, in gather order
+    std::vector<int> gather_order_;     // gathered slot -> global wall index
     int global_wall_count_ = 0;
     std::unique_ptr<RbfInterpolation> rbf_;
     std::vector<Vec3> displacements_, previous_displacements_, velocities_;

@@ -30,15 +30,18 @@ PointGrid::PointGrid(const std::vector<Vec3>& points, double cell_size) : points
         cell_of_point[p] = cell_of(i, j, k);
         ++cell_offsets_[cell_of_point[p] + 1];
     }
-    for (std::int64_t c = 0; c < cells; ++c) cell_offsets_[c + 1] += cell_offsets_[c];
+    for (std::int64_t c = 0; c < cells; ++c)
+        cell_offsets_[c + 1] += cell_offsets_[c];
     cell_points_.resize(points.size());
     std::vector<std::int32_t> fill(cell_offsets_.begin(), cell_offsets_.end() - 1);
-    for (std::size_t p = 0; p < points.size(); ++p) cell_points_[fill[cell_of_point[p]]++] = std::int32_t(p);
+    for (std::size_t p = 0; p < points.size(); ++p)
+        cell_points_[fill[cell_of_point[p]]++] = std::int32_t(p);
 }
 
 double PointGrid::nearest_distance(const Vec3& x, double max_distance) const {
     double best = std::numeric_limits<double>::infinity();
-    for_each_within(x, max_distance, [&](int, double distance) { best = std::min(best, distance); });
+    for_each_within(x, max_distance,
+                    [&](int, double distance) { best = std::min(best, distance); });
     return best;
 }
 

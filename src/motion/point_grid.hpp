@@ -22,7 +22,9 @@ class PointGrid {
     double nearest_distance(const Vec3& x) const;
 
   private:
-    std::int64_t cell_of(int i, int j, int k) const { return (std::int64_t(k) * ny_ + j) * nx_ + i; }
+    std::int64_t cell_of(int i, int j, int k) const {
+        return (std::int64_t(k) * ny_ + j) * nx_ + i;
+    }
     std::vector<Vec3> points_;
     Vec3 origin_;
     double cell_ = 1.0;
@@ -30,14 +32,18 @@ class PointGrid {
     std::vector<std::int32_t> cell_offsets_, cell_points_;
 };
 
-template <class Visit> void PointGrid::for_each_within(const Vec3& x, double radius, Visit&& visit) const {
+template <class Visit>
+void PointGrid::for_each_within(const Vec3& x, double radius, Visit&& visit) const {
     if (points_.empty()) return;
     auto clamp_cell = [](double value, int count) {
         return value < 0 ? 0 : (value >= count ? count - 1 : int(value));
     };
-    const int i0 = clamp_cell((x.x - radius - origin_.x) / cell_, nx_), i1 = clamp_cell((x.x + radius - origin_.x) / cell_, nx_);
-    const int j0 = clamp_cell((x.y - radius - origin_.y) / cell_, ny_), j1 = clamp_cell((x.y + radius - origin_.y) / cell_, ny_);
-    const int k0 = clamp_cell((x.z - radius - origin_.z) / cell_, nz_), k1 = clamp_cell((x.z + radius - origin_.z) / cell_, nz_);
+    const int i0 = clamp_cell((x.x - radius - origin_.x) / cell_, nx_),
+              i1 = clamp_cell((x.x + radius - origin_.x) / cell_, nx_);
+    const int j0 = clamp_cell((x.y - radius - origin_.y) / cell_, ny_),
+              j1 = clamp_cell((x.y + radius - origin_.y) / cell_, ny_);
+    const int k0 = clamp_cell((x.z - radius - origin_.z) / cell_, nz_),
+              k1 = clamp_cell((x.z + radius - origin_.z) / cell_, nz_);
     const double radius2 = radius * radius;
     for (int k = k0; k <= k1; ++k)
         for (int j = j0; j <= j1; ++j)

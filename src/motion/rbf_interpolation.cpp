@@ -10,7 +10,8 @@ namespace {
 
 Eigen::MatrixXd to_matrix(const std::vector<Vec3>& values) {
     Eigen::MatrixXd m(values.size(), 3);
-    for (std::size_t i = 0; i < values.size(); ++i) m.row(i) << values[i].x, values[i].y, values[i].z;
+    for (std::size_t i = 0; i < values.size(); ++i)
+        m.row(i) << values[i].x, values[i].y, values[i].z;
     return m;
 }
 
@@ -21,27 +22,33 @@ constexpr int polynomial_terms = 4; // 1, x, y, z with the thin-plate spline
 RbfInterpolation::RbfInterpolation(std::vector<Vec3> wall_points, RbfSettings settings)
     : wall_(std::move(wall_points)), settings_(settings) {
     if (wall_.empty()) throw Error("RBF morphing: no wall points");
-    if (!(settings_.support_radius_m > 0)) throw Error("RBF morphing: support radius must be positive");
+    if (!(settings_.support_radius_m > 0))
+        throw Error("RBF morphing: support radius must be positive");
     if (!(settings_.tolerance > 0)) throw Error("RBF morphing: tolerance must be positive");
 }
 
 int RbfInterpolation::support_count() const {
     int count = 0;
-    for (const Level& level : levels_) count += int(level.support.size());
+    for (const Level& level : levels_)
+        count += int(level.support.size());
     return count;
 }
 
 bool RbfInterpolation::add_point(Level& level, int index) {
-    if (std::find(level.support.begin(), level.support.end(), index) != level.support.end()) return false;
+    if (std::find(level.support.begin(), level.support.end(), index) != level.support.end())
+        return false;
     const int k = int(level.support.size());
     const int n = int(wall_.size());
     Eigen::VectorXd column(n);
-    for (int i = 0; i < n; ++i) column[i] = rbf_value(settings_.basis, norm(wall_[i] - wall_[index]) / level.radius);
+    for (int i = 0; i < n; ++i)
+        column[i] = rbf_value(settings_.basis, norm(wall_[i] - wall_[index]) / level.radius);
     if (compact_support(settings_.basis)) {
         Eigen::VectorXd b(k);
-        for (int j = 0; j < k; ++j) b[j] = column[level.support[j]];
+        for (int j = 0; j < k; ++j)
+            b[j] = column[level.support[j]];
         Eigen::VectorXd y = b;
-        if (k > 0) level.cholesky.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(y);
+        if (k > 0)
+            level.cholesky.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(y);
         const double pivot = rbf_value(settings_.basis, 0.0) - y.squaredNorm();
         if (pivot <= 1e-12) return false; // numerically a repeated point
         if (level.cholesky.rows() <= k) level.cholesky.conservativeResize(2 * k + 16, 2 * k + 16);
@@ -58,7 +65,8 @@ bool RbfInterpolation::add_point(Level& level, int index) {
 void RbfInterpolation::solve_level(Level& level, const Eigen::MatrixXd& targets) {
     const int k = int(level.support.size());
     Eigen::MatrixXd right(k, 3);
-    for (int j = 0; j < k; ++j) right.row(j) = targets.row(level.support[j]);
+    for (int j = 0; j < k; ++j)
+        right.row(j) = targets.row(level.support[j]);
     if (compact_support(settings_.basis)) {
         const auto L = level.cholesky.topLeftCorner(k, k).triangularView<Eigen::Lower>();
         L.solveInPlace(right);
@@ -69,10 +77,12 @@ void RbfInterpolation::solve_level(Level& level, const Eigen::MatrixXd& targets)
     // Thin-plate spline: [[Phi, P], [P^T, 0]] [alpha; beta] = [d; 0].
     Eigen::MatrixXd system = Eigen::MatrixXd::Zero(k + polynomial_terms, k + polynomial_terms);
     for (int a = 0; a < k; ++a) {
-        for (int b = 0; b < k; ++b) system(a, b) = level.wall_kernel(level.support[a], b);
+        for (int b = 0; b < k; ++b)
+            system(a, b) = level.wall_kernel(level.support[a], b);
         const Vec3& x = wall_[level.support[a]];
         const double p[polynomial_terms] = {1.0, x.x, x.y, x.z};
-        for (int t = 0; t < polynomial_terms; ++t) system(a, k + t) = system(k + t, a) = p[t];
+        for (int t = 0; t < polynomial_terms; ++t)
+            system(a, k + t) = system(k + t, a) = p[t];
     }
     Eigen::MatrixXd full = Eigen::MatrixXd::Zero(k + polynomial_terms, 3);
     full.topRows(k) = right;
@@ -86,7 +96,8 @@ Eigen::MatrixXd RbfInterpolation::level_values(const Level& level) const {
         for (std::size_t i = 0; i < wall_.size(); ++i) {
             const Vec3& x = wall_[i];
             values.row(i) += level.coefficients.row(k) + x.x * level.coefficients.row(k + 1) +
-                             x.y * level.coefficients.row(k + 2) + x.z * level.coefficients.row(k + 3);
+                             x.y * level.coefficients.row(k + 2) +
+                             x.z * level.coefficients.row(k + 3);
         }
     }
     return values;
@@ -94,12 +105,14 @@ Eigen::MatrixXd RbfInterpolation::level_values(const Level& level) const {
 
 void RbfInterpolation::finish_level(Level& level) {
     std::vector<Vec3> points;
-    for (int index : level.support) points.push_back(wall_[index]);
+    for (int index : level.support)
+        points.push_back(wall_[index]);
     level.grid = PointGrid(points, level.radius);
 }
 
 SelectionReport RbfInterpolation::select(const std::vector<Vec3>& displacements) {
-    if (displacements.size() != wall_.size()) throw Error("RBF morphing: one displacement per wall point expected");
+    if (displacements.size() != wall_.size())
+        throw Error("RBF morphing: one displacement per wall point expected");
     const Eigen::MatrixXd target = to_matrix(displacements);
     const int n = int(wall_.size());
     const double largest = target.rowwise().norm().maxCoeff();
@@ -128,7 +141,8 @@ SelectionReport RbfInterpolation::select(const std::vector<Vec3>& displacements)
                 double best = -1.0;
                 for (int i = 0; i < n; ++i) {
                     double nearest = 1e300;
-                    for (int s : levels_.back().support) nearest = std::min(nearest, norm(wall_[i] - wall_[s]));
+                    for (int s : levels_.back().support)
+                        nearest = std::min(nearest, norm(wall_[i] - wall_[s]));
                     if (nearest > best) best = nearest, farthest = i;
                 }
                 if (!add_point(levels_.back(), farthest)) break;
@@ -151,8 +165,9 @@ SelectionReport RbfInterpolation::select(const std::vector<Vec3>& displacements)
             break;
         }
         const int window = settings_.stall_window;
-        const bool stalled = int(history.size()) > window &&
-                             worst_error > settings_.stall_ratio * history[history.size() - 1 - window];
+        const bool stalled =
+            int(history.size()) > window &&
+            worst_error > settings_.stall_ratio * history[history.size() - 1 - window];
         if (stalled && int(levels_.size()) < settings_.max_levels) {
             interpolated_ += values;
             finish_level(level);
@@ -186,7 +201,8 @@ SelectionReport RbfInterpolation::select(const std::vector<Vec3>& displacements)
 }
 
 double RbfInterpolation::resolve(const std::vector<Vec3>& displacements) {
-    if (displacements.size() != wall_.size()) throw Error("RBF morphing: one displacement per wall point expected");
+    if (displacements.size() != wall_.size())
+        throw Error("RBF morphing: one displacement per wall point expected");
     const Eigen::MatrixXd target = to_matrix(displacements);
     const double largest = target.rowwise().norm().maxCoeff();
     Eigen::MatrixXd residual = target;
@@ -211,12 +227,14 @@ Vec3 RbfInterpolation::evaluate(const Vec3& x) const {
         const int k = int(level.support.size());
         if (compact_support(settings_.basis)) {
             level.grid.for_each_within(x, level.radius, [&](int j, double distance) {
-                sum += rbf_value(settings_.basis, distance / level.radius) * level.coefficients.row(j);
+                sum +=
+                    rbf_value(settings_.basis, distance / level.radius) * level.coefficients.row(j);
             });
         } else {
             for (int j = 0; j < k; ++j)
-                sum += rbf_value(settings_.basis, norm(x - wall_[level.support[j]]) / level.radius) *
-                       level.coefficients.row(j);
+                sum +=
+                    rbf_value(settings_.basis, norm(x - wall_[level.support[j]]) / level.radius) *
+                    level.coefficients.row(j);
             sum += level.coefficients.row(k) + x.x * level.coefficients.row(k + 1) +
                    x.y * level.coefficients.row(k + 2) + x.z * level.coefficients.row(k + 3);
         }

@@ -25,12 +25,12 @@ namespace spinflex {
 struct RbfSettings {
     RbfBasis basis = RbfBasis::wendland_c2;
     double support_radius_m = 1.5;
-    double tolerance = 1e-3;     // max wall error relative to max |d|
+    double tolerance = 1e-3; // max wall error relative to max |d|
     bool double_edge = true;
     int max_levels = 3;
     double level_radius_factor = 0.5;
-    int stall_window = 10;       // iterations over which the error must fall ...
-    double stall_ratio = 0.7;    // ... below this fraction, else a new level starts
+    int stall_window = 10;    // iterations over which the error must fall ...
+    double stall_ratio = 0.7; // ... below this fraction, else a new level starts
     int max_support_points = 2000;
 };
 
@@ -62,10 +62,10 @@ class RbfInterpolation {
   private:
     struct Level {
         double radius = 0.0;
-        std::vector<int> support;        // indices of wall points
-        Eigen::MatrixXd cholesky;        // lower factor, grown by rows (compact bases)
-        Eigen::MatrixXd coefficients;    // support x 3 (+ 4 polynomial rows for TPS)
-        Eigen::MatrixXd wall_kernel;     // wall points x support, phi(|x_i - x_k| / R)
+        std::vector<int> support;     // indices of wall points
+        Eigen::MatrixXd cholesky;     // lower factor, grown by rows (compact bases)
+        Eigen::MatrixXd coefficients; // support x 3 (+ 4 polynomial rows for TPS)
+        Eigen::MatrixXd wall_kernel;  // wall points x support, phi(|x_i - x_k| / R)
         PointGrid grid;
     };
     bool add_point(Level& level, int index);

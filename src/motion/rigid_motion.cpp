@@ -7,9 +7,12 @@
 namespace spinflex {
 
 Eigen::Matrix3d body_to_inertial(const Attitude& a) {
-    const Eigen::Matrix3d roll = Eigen::AngleAxisd(a.roll_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
-    const Eigen::Matrix3d pitch = Eigen::AngleAxisd(a.pitch_rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
-    const Eigen::Matrix3d yaw = Eigen::AngleAxisd(a.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d roll =
+        Eigen::AngleAxisd(a.roll_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    const Eigen::Matrix3d pitch =
+        Eigen::AngleAxisd(a.pitch_rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Eigen::Matrix3d yaw =
+        Eigen::AngleAxisd(a.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     return yaw * pitch * roll;
 }
 
@@ -30,8 +33,8 @@ RigidMotion constant_spin(double rate, Attitude initial) {
     };
 }
 
-RigidMotion pitch_plunge(double mean_pitch, double pitch_amplitude, double plunge_amplitude, double frequency,
-                         double plunge_phase) {
+RigidMotion pitch_plunge(double mean_pitch, double pitch_amplitude, double plunge_amplitude,
+                         double frequency, double plunge_phase) {
     const double w = 2.0 * constants::pi * frequency;
     return [=](double t) {
         RigidState state;
@@ -48,13 +51,15 @@ RigidMotion general_attitude(std::function<Attitude(double)> attitude, double dt
         RigidState state;
         state.attitude = attitude(t);
         const Attitude after = attitude(t + dt), before = attitude(t - dt);
-        state.rates = {(after.roll_rad - before.roll_rad) / (2 * dt), (after.pitch_rad - before.pitch_rad) / (2 * dt),
+        state.rates = {(after.roll_rad - before.roll_rad) / (2 * dt),
+                       (after.pitch_rad - before.pitch_rad) / (2 * dt),
                        (after.yaw_rad - before.yaw_rad) / (2 * dt)};
         return state;
     };
 }
 
-Vec3 rigid_position(const Eigen::Matrix3d& T, const Vec3& r0, const Vec3& cg0, const Eigen::Vector3d& offset) {
+Vec3 rigid_position(const Eigen::Matrix3d& T, const Vec3& r0, const Vec3& cg0,
+                    const Eigen::Vector3d& offset) {
     const Eigen::Vector3d relative(r0.x - cg0.x, r0.y - cg0.y, r0.z - cg0.z);
     const Eigen::Vector3d r = T * relative + Eigen::Vector3d(cg0.x, cg0.y, cg0.z) + offset;
     return {r.x(), r.y(), r.z()};

@@ -20,8 +20,8 @@ struct Attitude {
 // Attitude, its rates and the centre-of-mass displacement at one instant.
 struct RigidState {
     Attitude attitude;
-    Attitude rates;                 // d(roll, pitch, yaw)/dt, rad/s
-    Eigen::Vector3d cg_offset_m = Eigen::Vector3d::Zero();   // r_cg(t), inertial
+    Attitude rates;                                        // d(roll, pitch, yaw)/dt, rad/s
+    Eigen::Vector3d cg_offset_m = Eigen::Vector3d::Zero(); // r_cg(t), inertial
     Eigen::Vector3d cg_velocity_m_per_s = Eigen::Vector3d::Zero();
 };
 
@@ -35,13 +35,14 @@ using RigidMotion = std::function<RigidState(double time_s)>;
 RigidMotion constant_spin(double rate_rad_per_s, Attitude initial = {});
 // Sinusoidal pitch theta0 + amplitude sin(2 pi f t) and plunge h sin(2 pi f t + phase)
 // along the inertial z axis (validation cases).
-RigidMotion pitch_plunge(double mean_pitch_rad, double pitch_amplitude_rad, double plunge_amplitude_m,
-                         double frequency_hz, double plunge_phase_rad = 0.0);
+RigidMotion pitch_plunge(double mean_pitch_rad, double pitch_amplitude_rad,
+                         double plunge_amplitude_m, double frequency_hz,
+                         double plunge_phase_rad = 0.0);
 // Any attitude as a function of time; rates by central differences of step dt_s.
 RigidMotion general_attitude(std::function<Attitude(double)> attitude, double dt_s = 1e-6);
 
 // r = T_BI (r0 - r_cg0) + r_cg0 + r_cg(t)
-Vec3 rigid_position(const Eigen::Matrix3d& body_to_inertial, const Vec3& body_position, const Vec3& cg0,
-                    const Eigen::Vector3d& cg_offset);
+Vec3 rigid_position(const Eigen::Matrix3d& body_to_inertial, const Vec3& body_position,
+                    const Vec3& cg0, const Eigen::Vector3d& cg_offset);
 
 } // namespace spinflex

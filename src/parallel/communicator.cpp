@@ -11,11 +11,21 @@ namespace spinflex {
 namespace {
 
 template <class T> MPI_Datatype mpi_type();
-template <> MPI_Datatype mpi_type<double>() { return MPI_DOUBLE; }
-template <> MPI_Datatype mpi_type<std::int32_t>() { return MPI_INT32_T; }
-template <> MPI_Datatype mpi_type<std::int64_t>() { return MPI_INT64_T; }
-template <> MPI_Datatype mpi_type<std::uint8_t>() { return MPI_UINT8_T; }
-template <> MPI_Datatype mpi_type<char>() { return MPI_CHAR; }
+template <> MPI_Datatype mpi_type<double>() {
+    return MPI_DOUBLE;
+}
+template <> MPI_Datatype mpi_type<std::int32_t>() {
+    return MPI_INT32_T;
+}
+template <> MPI_Datatype mpi_type<std::int64_t>() {
+    return MPI_INT64_T;
+}
+template <> MPI_Datatype mpi_type<std::uint8_t>() {
+    return MPI_UINT8_T;
+}
+template <> MPI_Datatype mpi_type<char>() {
+    return MPI_CHAR;
+}
 
 void check(int code, const char* call) {
     if (code != MPI_SUCCESS) throw Error(std::string("MPI call failed: ") + call);
@@ -79,7 +89,9 @@ void Communicator::max_in_place(std::span<double> values) const {
                         MPI_COMM_WORLD),
           "Allreduce");
 }
-void Communicator::barrier() const { check(MPI_Barrier(MPI_COMM_WORLD), "Barrier"); }
+void Communicator::barrier() const {
+    check(MPI_Barrier(MPI_COMM_WORLD), "Barrier");
+}
 
 bool Communicator::any(bool flag) const {
     int local = flag ? 1 : 0, result = 0;
@@ -101,16 +113,19 @@ void Communicator::broadcast(std::string& text, int root) const {
     text.assign(buffer.begin(), buffer.end());
 }
 
-template <class T> void Communicator::send(const std::vector<T>& values, int destination, int tag) const {
+template <class T>
+void Communicator::send(const std::vector<T>& values, int destination, int tag) const {
     long long count = static_cast<long long>(values.size());
     check(MPI_Send(&count, 1, MPI_LONG_LONG, destination, tag, MPI_COMM_WORLD), "Send");
     if (count > 0)
-        check(MPI_Send(values.data(), int(count), mpi_type<T>(), destination, tag, MPI_COMM_WORLD), "Send");
+        check(MPI_Send(values.data(), int(count), mpi_type<T>(), destination, tag, MPI_COMM_WORLD),
+              "Send");
 }
 
 template <class T> std::vector<T> Communicator::receive(int source, int tag) const {
     long long count = 0;
-    check(MPI_Recv(&count, 1, MPI_LONG_LONG, source, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "Recv");
+    check(MPI_Recv(&count, 1, MPI_LONG_LONG, source, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+          "Recv");
     std::vector<T> values(static_cast<std::size_t>(count));
     if (count > 0)
         check(MPI_Recv(values.data(), int(count), mpi_type<T>(), source, tag, MPI_COMM_WORLD,
@@ -122,21 +137,26 @@ template <class T> std::vector<T> Communicator::receive(int source, int tag) con
 template <class T> std::vector<T> Communicator::all_gather(const std::vector<T>& values) const {
     int count = int(values.size());
     std::vector<int> counts(size_), offsets(size_ + 1, 0);
-    check(MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD), "Allgather");
-    for (int r = 0; r < size_; ++r) offsets[r + 1] = offsets[r] + counts[r];
+    check(MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD),
+          "Allgather");
+    for (int r = 0; r < size_; ++r)
+        offsets[r + 1] = offsets[r] + counts[r];
     std::vector<T> result(std::size_t(offsets[size_]));
-    check(MPI_Allgatherv(values.data(), count, mpi_type<T>(), result.data(), counts.data(), offsets.data(),
-                         mpi_type<T>(), MPI_COMM_WORLD),
+    check(MPI_Allgatherv(values.data(), count, mpi_type<T>(), result.data(), counts.data(),
+                         offsets.data(), mpi_type<T>(), MPI_COMM_WORLD),
           "Allgatherv");
     return result;
 }
 
 template <class T>
-std::vector<std::vector<T>> Communicator::all_to_all(const std::vector<std::vector<T>>& values) const {
+std::vector<std::vector<T>>
+Communicator::all_to_all(const std::vector<std::vector<T>>& values) const {
     std::vector<int> send_counts(size_), receive_counts(size_), send_offsets(size_ + 1, 0),
         receive_offsets(size_ + 1, 0);
-    for (int r = 0; r < size_; ++r) send_counts[r] = int(values[r].size());
-    check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, receive_counts.data(), 1, MPI_INT, MPI_COMM_WORLD),
+    for (int r = 0; r < size_; ++r)
+        send_counts[r] = int(values[r].size());
+    check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, receive_counts.data(), 1, MPI_INT,
+                       MPI_COMM_WORLD),
           "Alltoall");
     std::vector<T> send_buffer;
     for (int r = 0; r < size_; ++r) {
@@ -146,21 +166,23 @@ std::vector<std::vector<T>> Communicator::all_to_all(const std::vector<std::vect
     }
     std::vector<T> receive_buffer(std::size_t(receive_offsets[size_]));
     check(MPI_Alltoallv(send_buffer.data(), send_counts.data(), send_offsets.data(), mpi_type<T>(),
-                        receive_buffer.data(), receive_counts.data(), receive_offsets.data(), mpi_type<T>(),
-                        MPI_COMM_WORLD),
+                        receive_buffer.data(), receive_counts.data(), receive_offsets.data(),
+                        mpi_type<T>(), MPI_COMM_WORLD),
           "Alltoallv");
     std::vector<std::vector<T>> result(size_);
     for (int r = 0; r < size_; ++r)
-        result[r].assign(receive_buffer.begin() + receive_offsets[r], receive_buffer.begin() + receive_offsets[r + 1]);
+        result[r].assign(receive_buffer.begin() + receive_offsets[r],
+                         receive_buffer.begin() + receive_offsets[r + 1]);
     return result;
 }
 
-#define SPINFLEX_INSTANTIATE(T)                                                                      \
-    template void Communicator::broadcast<T>(std::vector<T>&, int) const;                            \
-    template void Communicator::send<T>(const std::vector<T>&, int, int) const;                      \
-    template std::vector<T> Communicator::receive<T>(int, int) const;                                \
-    template std::vector<T> Communicator::all_gather<T>(const std::vector<T>&) const;                \
-    template std::vector<std::vector<T>> Communicator::all_to_all<T>(const std::vector<std::vector<T>>&) const;
+#define SPINFLEX_INSTANTIATE(T)                                                                    \
+    template void Communicator::broadcast<T>(std::vector<T>&, int) const;                          \
+    template void Communicator::send<T>(const std::vector<T>&, int, int) const;                    \
+    template std::vector<T> Communicator::receive<T>(int, int) const;                              \
+    template std::vector<T> Communicator::all_gather<T>(const std::vector<T>&) const;              \
+    template std::vector<std::vector<T>> Communicator::all_to_all<T>(                              \
+        const std::vector<std::vector<T>>&) const;
 SPINFLEX_INSTANTIATE(double)
 SPINFLEX_INSTANTIATE(std::int32_t)
 SPINFLEX_INSTANTIATE(std::int64_t)
@@ -177,8 +199,10 @@ void abort_job(const std::string& message, int exit_code) {
         MPI_Comm_rank(MPI_COMM_WORLD, &rank);
         MPI_Comm_size(MPI_COMM_WORLD, &size);
     }
-    if (size > 1) std::fprintf(stderr, "spinflex: error (rank %d): %s\n", rank, message.c_str());
-    else std::fprintf(stderr, "spinflex: error: %s\n", message.c_str());
+    if (size > 1)
+        std::fprintf(stderr, "spinflex: error (rank %d): %s\n", rank, message.c_str());
+    else
+        std::fprintf(stderr, "spinflex: error: %s\n", message.c_str());
     std::fflush(stderr);
     if (running && size > 1) MPI_Abort(MPI_COMM_WORLD, exit_code);
     if (running) MPI_Finalize();

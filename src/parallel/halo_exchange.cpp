@@ -9,8 +9,8 @@
 
 namespace spinflex {
 
-HaloExchange::HaloExchange(const Communicator& communicator, std::span<const std::int64_t> global_ids,
-                           std::span<const int> owners) {
+HaloExchange::HaloExchange(const Communicator& communicator,
+                           std::span<const std::int64_t> global_ids, std::span<const int> owners) {
     const int ranks = communicator.size(), me = communicator.rank();
     std::vector<std::vector<std::int64_t>> requests(ranks);
     std::vector<std::vector<std::int32_t>> receive_items(ranks);
@@ -32,8 +32,9 @@ HaloExchange::HaloExchange(const Communicator& communicator, std::span<const std
         for (std::int64_t id : asked[r]) {
             const auto it = owned_local.find(id);
             if (it == owned_local.end())
-                throw Error("halo set-up: rank " + std::to_string(r) + " asks for item " + std::to_string(id) +
-                            " which rank " + std::to_string(me) + " does not own");
+                throw Error("halo set-up: rank " + std::to_string(r) + " asks for item " +
+                            std::to_string(id) + " which rank " + std::to_string(me) +
+                            " does not own");
             neighbour.send_items.push_back(it->second);
         }
         neighbours_.push_back(std::move(neighbour));
@@ -48,8 +49,8 @@ void HaloExchange::exchange(std::span<double> field, int components) const {
     for (std::size_t n = 0; n < count; ++n) {
         const Neighbour& neighbour = neighbours_[n];
         receive_buffers_[n].resize(neighbour.receive_items.size() * components);
-        MPI_Irecv(receive_buffers_[n].data(), int(receive_buffers_[n].size()), MPI_DOUBLE, neighbour.rank, 7,
-                  MPI_COMM_WORLD, &requests[n]);
+        MPI_Irecv(receive_buffers_[n].data(), int(receive_buffers_[n].size()), MPI_DOUBLE,
+                  neighbour.rank, 7, MPI_COMM_WORLD, &requests[n]);
     }
     for (std::size_t n = 0; n < count; ++n) {
         const Neighbour& neighbour = neighbours_[n];
@@ -57,7 +58,8 @@ void HaloExchange::exchange(std::span<double> field, int components) const {
         buffer.resize(neighbour.send_items.size() * components);
         double* out = buffer.data();
         for (std::int32_t item : neighbour.send_items)
-            for (int k = 0; k < components; ++k) *out++ = field[std::size_t(item) * components + k];
+            for (int k = 0; k < components; ++k)
+                *out++ = field[std::size_t(item) * components + k];
         MPI_Isend(buffer.data(), int(buffer.size()), MPI_DOUBLE, neighbour.rank, 7, MPI_COMM_WORLD,
                   &requests[count + n]);
     }
@@ -66,7 +68,8 @@ void HaloExchange::exchange(std::span<double> field, int components) const {
     for (std::size_t n = 0; n < count; ++n) {
         const double* in = receive_buffers_[n].data();
         for (std::int32_t item : neighbours_[n].receive_items)
-            for (int k = 0; k < components; ++k) field[std::size_t(item) * components + k] = *in++;
+            for (int k = 0; k < components; ++k)
+                field[std::size_t(item) * components + k] = *in++;
     }
 }
 

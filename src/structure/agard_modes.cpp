@@ -25,7 +25,8 @@ ModalGrid read_agard_modes(const std::string& path, int modes) {
             d.x = in.real("dx"), d.y = in.real("dy"), d.z = in.real("dz");
             x *= constants::metre_per_inch;
             d *= constants::metre_per_inch;
-            if (mode == 0) grid.points_m.push_back(x);
+            if (mode == 0)
+                grid.points_m.push_back(x);
             else if (norm(grid.points_m[p] - x) > 1e-9)
                 in.fail("grid point differs from the first zone's");
             grid.shapes_m[mode].push_back(d);
@@ -45,10 +46,12 @@ double generalized_mass_si(double mass_in_lbf_s2_per_in) {
 GridModeShapes::GridModeShapes(const ModalGrid& grid) {
     const int n = int(grid.points_m.size());
     Eigen::MatrixX2d centres(n, 2);
-    for (int p = 0; p < n; ++p) centres.row(p) << grid.points_m[p].x, grid.points_m[p].y;
+    for (int p = 0; p < n; ++p)
+        centres.row(p) << grid.points_m[p].x, grid.points_m[p].y;
     for (const auto& shape : grid.shapes_m) {
         Eigen::MatrixXd values(n, 3);
-        for (int p = 0; p < n; ++p) values.row(p) << shape[p].x, shape[p].y, shape[p].z;
+        for (int p = 0; p < n; ++p)
+            values.row(p) << shape[p].x, shape[p].y, shape[p].z;
         splines_.push_back(std::make_unique<ThinPlateSpline>(centres, values));
     }
 }

@@ -12,13 +12,15 @@ namespace {
 std::vector<double> beam_nodes(const BeamDefinition& beam) {
     const double h = beam.length_m / beam.elements;
     std::vector<double> x;
-    for (int i = 0; i <= beam.elements; ++i) x.push_back(i * h);
+    for (int i = 0; i <= beam.elements; ++i)
+        x.push_back(i * h);
     for (const PointMass& point : beam.point_masses) {
         // A point mass gets a node of its own; a grid node closer than h/3 moves onto it.
         auto nearest = std::min_element(x.begin(), x.end(), [&](double a, double b) {
             return std::abs(a - point.x_m) < std::abs(b - point.x_m);
         });
-        if (std::abs(*nearest - point.x_m) < h / 3 && nearest != x.begin() && nearest != x.end() - 1)
+        if (std::abs(*nearest - point.x_m) < h / 3 && nearest != x.begin() &&
+            nearest != x.end() - 1)
             *nearest = point.x_m;
         else if (std::abs(*nearest - point.x_m) > 1e-12)
             x.push_back(point.x_m);
@@ -55,14 +57,18 @@ PlanarModes solve_planar_modes(const BeamDefinition& beam, int elastic_modes) {
         mass[e + 1] += half;
     }
     for (const PointMass& point : beam.point_masses) {
-        const auto node = std::min_element(x.begin(), x.end(), [&](double a, double b) {
-            return std::abs(a - point.x_m) < std::abs(b - point.x_m);
-        }) - x.begin();
+        const auto node =
+            std::min_element(x.begin(), x.end(),
+                             [&](double a, double b) {
+                                 return std::abs(a - point.x_m) < std::abs(b - point.x_m);
+                             }) -
+            x.begin();
         mass[node] += point.mass_kg;
     }
     result.node_mass_kg.assign(mass.data(), mass.data() + nodes);
     const double total = mass.sum();
-    result.centre_of_mass_x_m = mass.dot(Eigen::Map<const Eigen::VectorXd>(x.data(), nodes)) / total;
+    result.centre_of_mass_x_m =
+        mass.dot(Eigen::Map<const Eigen::VectorXd>(x.data(), nodes)) / total;
 
     // Stiffness in blocks: deflections w (0..n-1) and rotations theta (n..2n-1).
     Eigen::MatrixXd K = Eigen::MatrixXd::Zero(2 * nodes, 2 * nodes);
@@ -76,7 +82,8 @@ PlanarModes solve_planar_modes(const BeamDefinition& beam, int elastic_modes) {
                                 {6 * l, 2 * l * l, -6 * l, 4 * l * l}};
         const int dof[4] = {e, nodes + e, e + 1, nodes + e + 1};
         for (int a = 0; a < 4; ++a)
-            for (int b = 0; b < 4; ++b) K(dof[a], dof[b]) += c * k[a][b];
+            for (int b = 0; b < 4; ++b)
+                K(dof[a], dof[b]) += c * k[a][b];
     }
     const Eigen::MatrixXd Kww = K.topLeftCorner(nodes, nodes);
     const Eigen::MatrixXd Kwt = K.topRightCorner(nodes, nodes);
@@ -98,8 +105,11 @@ PlanarModes solve_planar_modes(const BeamDefinition& beam, int elastic_modes) {
     // mean-axes projection: the elastic modes are made M-orthogonal to them to round-off.
     Eigen::VectorXd translation = Eigen::VectorXd::Ones(nodes);
     Eigen::VectorXd rotation(nodes);
-    for (int i = 0; i < nodes; ++i) rotation[i] = x[i] - result.centre_of_mass_x_m;
-    auto m_dot = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return a.dot(mass.asDiagonal() * b); };
+    for (int i = 0; i < nodes; ++i)
+        rotation[i] = x[i] - result.centre_of_mass_x_m;
+    auto m_dot = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+        return a.dot(mass.asDiagonal() * b);
+    };
 
     result.frequencies_rad_per_s.resize(elastic_modes);
     result.deflections.resize(nodes, elastic_modes);
@@ -128,7 +138,8 @@ BeamModel::BeamModel(BeamDefinition definition) : definition_(std::move(definiti
     modal_.damping_ratios = Eigen::VectorXd::Constant(modes, definition_.damping_ratio);
     const int nodes = int(planar_.node_x_m.size());
     for (int i = 0; i < nodes; ++i) {
-        modal_.lumped.positions_m.push_back({planar_.node_x_m[i] - planar_.centre_of_mass_x_m, 0.0, 0.0});
+        modal_.lumped.positions_m.push_back(
+            {planar_.node_x_m[i] - planar_.centre_of_mass_x_m, 0.0, 0.0});
         modal_.lumped.masses_kg.push_back(planar_.node_mass_kg[i]);
     }
     modal_.lumped.shapes.assign(modes, std::vector<Vec3>(nodes));
@@ -158,10 +169,10 @@ void BeamModel::deflection(int pair, double position, double& w, double& slope) 
     const double w0 = planar_.deflections(e, pair), w1 = planar_.deflections(e + 1, pair);
     const double t0 = planar_.slopes(e, pair), t1 = planar_.slopes(e + 1, pair);
     // Cubic Hermite functions of the Euler-Bernoulli element.
-    w = (1 - 3 * s * s + 2 * s * s * s) * w0 + l * (s - 2 * s * s + s * s * s) * t0 + (3 * s * s - 2 * s * s * s) * w1 +
-        l * (-s * s + s * s * s) * t1;
-    slope = ((-6 * s + 6 * s * s) * w0 + l * (1 - 4 * s + 3 * s * s) * t0 + (6 * s - 6 * s * s) * w1 +
-             l * (-2 * s + 3 * s * s) * t1) /
+    w = (1 - 3 * s * s + 2 * s * s * s) * w0 + l * (s - 2 * s * s + s * s * s) * t0 +
+        (3 * s * s - 2 * s * s * s) * w1 + l * (-s * s + s * s * s) * t1;
+    slope = ((-6 * s + 6 * s * s) * w0 + l * (1 - 4 * s + 3 * s * s) * t0 +
+             (6 * s - 6 * s * s) * w1 + l * (-2 * s + 3 * s * s) * t1) /
             l;
     // Beyond the ends (a point of the nose tip or base a little off the axis range),
     // the section moves rigidly with the end section.

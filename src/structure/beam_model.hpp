@@ -18,7 +18,7 @@
 namespace spinflex {
 
 struct PointMass {
-    double x_m = 0.0;  // axial position from the nose
+    double x_m = 0.0; // axial position from the nose
     double mass_kg = 0.0;
 };
 
@@ -45,9 +45,9 @@ struct PlanarModes {
     std::vector<double> node_x_m;
     std::vector<double> node_mass_kg;
     double centre_of_mass_x_m = 0.0;
-    Eigen::VectorXd frequencies_rad_per_s;   // elastic, ascending
-    Eigen::MatrixXd deflections;             // nodes x modes, mass-normalized
-    Eigen::MatrixXd slopes;                  // nodes x modes (dw/dx)
+    Eigen::VectorXd frequencies_rad_per_s; // elastic, ascending
+    Eigen::MatrixXd deflections;           // nodes x modes, mass-normalized
+    Eigen::MatrixXd slopes;                // nodes x modes (dw/dx)
 };
 
 PlanarModes solve_planar_modes(const BeamDefinition& beam, int elastic_modes);

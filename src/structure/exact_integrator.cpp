@@ -4,8 +4,9 @@
 
 namespace spinflex {
 
-Eigen::VectorXd exact_step_linear_input(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::VectorXd& x0,
-                                        const Eigen::VectorXd& u0, const Eigen::VectorXd& u1, double dt) {
+Eigen::VectorXd exact_step_linear_input(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                        const Eigen::VectorXd& x0, const Eigen::VectorXd& u0,
+                                        const Eigen::VectorXd& u1, double dt) {
     const int n = int(A.rows());
     Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + 2, n + 2);
     M.topLeftCorner(n, n) = A;

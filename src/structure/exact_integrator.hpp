@@ -7,8 +7,9 @@
 
 namespace spinflex {
 
-Eigen::VectorXd exact_step_linear_input(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::VectorXd& x0,
-                                        const Eigen::VectorXd& u0, const Eigen::VectorXd& u1, double dt);
+Eigen::VectorXd exact_step_linear_input(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                        const Eigen::VectorXd& x0, const Eigen::VectorXd& u0,
+                                        const Eigen::VectorXd& u1, double dt);
 // exp(A t) x0.
 Eigen::VectorXd exact_free_response(const Eigen::MatrixXd& A, const Eigen::VectorXd& x0, double t);
 

@@ -6,7 +6,8 @@ namespace spinflex {
 
 HlmIntegrator::HlmIntegrator(AeroelasticEquations equations, double dt, const Eigen::VectorXd& x0,
                              const Eigen::VectorXd& Q0, double t0, MotionOfTime motion)
-    : equations_(std::move(equations)), dt_(dt), motion_(std::move(motion)), x_(x0), Q_(Q0), t_(t0) {
+    : equations_(std::move(equations)), dt_(dt), motion_(std::move(motion)), x_(x0), Q_(Q0),
+      t_(t0) {
     if (!(dt > 0)) throw Error("HLM integrator: time step must be positive");
     if (x0.size() != equations_.states() || Q0.size() != equations_.modes())
         throw Error("HLM integrator: state or force of wrong size");
@@ -33,7 +34,8 @@ void HlmIntegrator::correct(const Eigen::VectorXd& Q_next) {
     const int n = equations_.states();
     const Eigen::MatrixXd left = Eigen::MatrixXd::Identity(n, n) - 0.5 * dt_ * equations_.A();
     const Eigen::VectorXd right =
-        x_ + 0.5 * dt_ * f_ + 0.5 * dt_ * equations_.B() * (Q_next + equations_.centrifugal_force());
+        x_ + 0.5 * dt_ * f_ +
+        0.5 * dt_ * equations_.B() * (Q_next + equations_.centrifugal_force());
     x_ = left.partialPivLu().solve(right);
     f_previous_ = f_;
     has_previous_ = true;

@@ -5,8 +5,12 @@
 
 namespace spinflex {
 namespace {
-std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-Eigen::VectorXd to_eigen(const std::vector<double>& v) { return Eigen::Map<const Eigen::VectorXd>(v.data(), Eigen::Index(v.size())); }
+std::vector<double> to_vector(const Eigen::VectorXd& v) {
+    return {v.data(), v.data() + v.size()};
+}
+Eigen::VectorXd to_eigen(const std::vector<double>& v) {
+    return Eigen::Map<const Eigen::VectorXd>(v.data(), Eigen::Index(v.size()));
+}
 } // namespace
 
 void write_modal_file(const std::string& path, const ModalModel& model) {
@@ -16,12 +20,15 @@ void write_modal_file(const std::string& path, const ModalModel& model) {
     file.write<double>("/modal/generalized_masses_kg", to_vector(model.generalized_masses_kg));
     file.write<double>("/modal/damping_ratios", to_vector(model.damping_ratios));
     file.write_attribute("/modal", "name", model.name);
-    file.write_attribute("/modal", "units", std::string("SI: rad/s, kg, m; shapes in m per unit eta"));
+    file.write_attribute("/modal", "units",
+                         std::string("SI: rad/s, kg, m; shapes in m per unit eta"));
     const LumpedMasses& lumped = model.lumped;
     std::vector<double> positions, shapes;
-    for (const Vec3& p : lumped.positions_m) positions.insert(positions.end(), {p.x, p.y, p.z});
+    for (const Vec3& p : lumped.positions_m)
+        positions.insert(positions.end(), {p.x, p.y, p.z});
     for (const auto& shape : lumped.shapes)
-        for (const Vec3& d : shape) shapes.insert(shapes.end(), {d.x, d.y, d.z});
+        for (const Vec3& d : shape)
+            shapes.insert(shapes.end(), {d.x, d.y, d.z});
     file.write<double>("/modal/lumped/positions_m", positions, 3);
     file.write<double>("/modal/lumped/masses_kg", lumped.masses_kg);
     file.write<double>("/modal/lumped/shapes_m", shapes, 3);
@@ -42,7 +49,8 @@ ModalModel read_modal_file(const std::string& path) {
     if (positions.size() != 3 * masses || shapes.size() != 3 * masses * modes)
         throw Error(path + ": lumped-mass arrays have inconsistent sizes");
     for (std::size_t i = 0; i < masses; ++i)
-        model.lumped.positions_m.push_back({positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]});
+        model.lumped.positions_m.push_back(
+            {positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]});
     model.lumped.shapes.assign(modes, {});
     for (std::size_t j = 0; j < modes && masses > 0; ++j)
         for (std::size_t i = 0; i < masses; ++i) {

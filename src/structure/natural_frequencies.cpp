@@ -25,10 +25,12 @@ std::vector<NaturalFrequency> natural_frequencies(const Eigen::MatrixXd& A, int 
         f.dominant_mode = dominant;
         result.push_back(f);
     }
-    std::stable_sort(result.begin(), result.end(), [](const NaturalFrequency& a, const NaturalFrequency& b) {
-        if ((a.frequency_hz > 0) != (b.frequency_hz > 0)) return a.frequency_hz > 0;
-        return a.frequency_hz < b.frequency_hz;
-    });
+    std::stable_sort(result.begin(), result.end(),
+                     [](const NaturalFrequency& a, const NaturalFrequency& b) {
+                         if ((a.frequency_hz > 0) != (b.frequency_hz > 0))
+                             return a.frequency_hz > 0;
+                         return a.frequency_hz < b.frequency_hz;
+                     });
     return result;
 }
 

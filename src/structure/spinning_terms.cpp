@@ -2,7 +2,9 @@
 
 namespace spinflex {
 namespace {
-Eigen::Vector3d to_eigen(const Vec3& v) { return {v.x, v.y, v.z}; }
+Eigen::Vector3d to_eigen(const Vec3& v) {
+    return {v.x, v.y, v.z};
+}
 } // namespace
 
 SpinningTerms compute_spinning_terms(const ModalModel& model) {
@@ -19,12 +21,14 @@ SpinningTerms compute_spinning_terms(const ModalModel& model) {
         const Eigen::Vector3d r = to_eigen(lumped.positions_m[i]);
         for (int j = 0; j < n; ++j) {
             const Eigen::Vector3d phi_j = to_eigen(lumped.shapes[j][i]);
-            terms.J1[j] += (2.0 * r.dot(phi_j) * E - (r * phi_j.transpose() + phi_j * r.transpose())) * dm;
+            terms.J1[j] +=
+                (2.0 * r.dot(phi_j) * E - (r * phi_j.transpose() + phi_j * r.transpose())) * dm;
             for (int k = 0; k < n; ++k) {
                 const Eigen::Vector3d phi_k = to_eigen(lumped.shapes[k][i]);
                 terms.h[j * n + k] += phi_j.cross(phi_k) * dm;
-                terms.J2[j * n + k] +=
-                    (2.0 * phi_j.dot(phi_k) * E - (phi_j * phi_k.transpose() + phi_k * phi_j.transpose())) * dm;
+                terms.J2[j * n + k] += (2.0 * phi_j.dot(phi_k) * E -
+                                        (phi_j * phi_k.transpose() + phi_k * phi_j.transpose())) *
+                                       dm;
             }
         }
     }

@@ -12,10 +12,12 @@ AeroelasticEquations::AeroelasticEquations(ModalModel model) : model_(std::move(
 
 void AeroelasticEquations::set_motion(const AngularMotion& motion) {
     if (motion == motion_) return;
-    const bool rotating = motion.omega_rad_per_s.squaredNorm() > 0.0 || motion.omega_dot_rad_per_s2.squaredNorm() > 0.0;
+    const bool rotating = motion.omega_rad_per_s.squaredNorm() > 0.0 ||
+                          motion.omega_dot_rad_per_s2.squaredNorm() > 0.0;
     if (rotating && model_.lumped.count() == 0)
-        throw Error("modal model '" + model_.name +
-                    "' has no lumped masses: the spinning-body terms (h_jk, J_j, J_jk) cannot be formed");
+        throw Error(
+            "modal model '" + model_.name +
+            "' has no lumped masses: the spinning-body terms (h_jk, J_j, J_jk) cannot be formed");
     motion_ = motion;
     assemble();
 }
@@ -43,7 +45,8 @@ void AeroelasticEquations::assemble() {
     B_.bottomRows(n) = inverse_mass.asDiagonal();
 }
 
-Eigen::VectorXd AeroelasticEquations::rate(const Eigen::VectorXd& x, const Eigen::VectorXd& Q) const {
+Eigen::VectorXd AeroelasticEquations::rate(const Eigen::VectorXd& x,
+                                           const Eigen::VectorXd& Q) const {
     return A_ * x + B_ * (Q + q_);
 }
 

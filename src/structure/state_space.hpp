@@ -17,8 +17,8 @@
 namespace spinflex {
 
 struct AngularMotion {
-    Eigen::Vector3d omega_rad_per_s = Eigen::Vector3d::Zero();       // body frame
-    Eigen::Vector3d omega_dot_rad_per_s2 = Eigen::Vector3d::Zero();  // body frame
+    Eigen::Vector3d omega_rad_per_s = Eigen::Vector3d::Zero();      // body frame
+    Eigen::Vector3d omega_dot_rad_per_s2 = Eigen::Vector3d::Zero(); // body frame
     bool operator==(const AngularMotion&) const = default;
 };
 
@@ -32,8 +32,8 @@ class AeroelasticEquations {
     int states() const { return 2 * modes(); }
     const ModalModel& model() const { return model_; }
     const SpinningTerms& terms() const { return terms_; }
-    const Eigen::MatrixXd& gyroscopic() const { return G_; }  // G~ (with modal damping)
-    const Eigen::MatrixXd& stiffness() const { return K_; }   // K~
+    const Eigen::MatrixXd& gyroscopic() const { return G_; } // G~ (with modal damping)
+    const Eigen::MatrixXd& stiffness() const { return K_; }  // K~
     const Eigen::VectorXd& centrifugal_force() const { return q_; }
     const Eigen::MatrixXd& A() const { return A_; }
     const Eigen::MatrixXd& B() const { return B_; }

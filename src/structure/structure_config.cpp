@@ -9,8 +9,8 @@ namespace spinflex {
 namespace {
 
 BeamDefinition read_beam(const ConfigSection& section) {
-    section.allow_only({"length", "bending_stiffness", "mass_per_length", "elements", "bending_pairs",
-                        "damping_ratio", "point_masses", "fin_sets"});
+    section.allow_only({"length", "bending_stiffness", "mass_per_length", "elements",
+                        "bending_pairs", "damping_ratio", "point_masses", "fin_sets"});
     BeamDefinition beam;
     beam.length_m = section.number("length");
     beam.bending_stiffness_N_m2 = section.number("bending_stiffness");
@@ -19,10 +19,14 @@ BeamDefinition read_beam(const ConfigSection& section) {
     beam.bending_pairs = int(section.integer("bending_pairs", 4));
     beam.damping_ratio = section.number("damping_ratio", 0.0);
     if (beam.length_m <= 0) section.fail("length", "must be positive (m)");
-    if (beam.bending_stiffness_N_m2 <= 0) section.fail("bending_stiffness", "must be positive (N m^2)");
-    if (beam.mass_per_length_kg_per_m <= 0) section.fail("mass_per_length", "must be positive (kg/m)");
-    if (beam.elements < 4 || beam.elements > 100000) section.fail("elements", "must be between 4 and 100000");
-    if (beam.bending_pairs < 1 || beam.bending_pairs > 20) section.fail("bending_pairs", "must be between 1 and 20");
+    if (beam.bending_stiffness_N_m2 <= 0)
+        section.fail("bending_stiffness", "must be positive (N m^2)");
+    if (beam.mass_per_length_kg_per_m <= 0)
+        section.fail("mass_per_length", "must be positive (kg/m)");
+    if (beam.elements < 4 || beam.elements > 100000)
+        section.fail("elements", "must be between 4 and 100000");
+    if (beam.bending_pairs < 1 || beam.bending_pairs > 20)
+        section.fail("bending_pairs", "must be between 1 and 20");
     if (section.has("point_masses")) {
         for (const auto& node : section.node()["point_masses"]) {
             const ConfigSection point(node, section.file(), "structure.beam.point_masses");
@@ -44,19 +48,23 @@ BeamDefinition read_beam(const ConfigSection& section) {
 }
 
 StructureCase read_grid(const ConfigSection& section) {
-    section.allow_only({"file", "modes", "frequencies_hz", "generalized_mass_lbf_s2_per_in", "damping_ratio"});
+    section.allow_only(
+        {"file", "modes", "frequencies_hz", "generalized_mass_lbf_s2_per_in", "damping_ratio"});
     const int modes = int(section.integer("modes"));
     const std::vector<double> frequencies = section.numbers("frequencies_hz");
     if (modes < 1 || int(frequencies.size()) != modes)
-        section.fail("frequencies_hz", "needs one frequency per mode (" + std::to_string(modes) + ")");
+        section.fail("frequencies_hz",
+                     "needs one frequency per mode (" + std::to_string(modes) + ")");
     const ModalGrid grid = read_agard_modes(section.file_path("file"), modes);
     StructureCase result;
     result.modal.name = "grid";
     result.modal.frequencies_rad_per_s.resize(modes);
-    for (int j = 0; j < modes; ++j) result.modal.frequencies_rad_per_s[j] = 2 * constants::pi * frequencies[j];
-    result.modal.generalized_masses_kg =
-        Eigen::VectorXd::Constant(modes, generalized_mass_si(section.number("generalized_mass_lbf_s2_per_in")));
-    result.modal.damping_ratios = Eigen::VectorXd::Constant(modes, section.number("damping_ratio", 0.0));
+    for (int j = 0; j < modes; ++j)
+        result.modal.frequencies_rad_per_s[j] = 2 * constants::pi * frequencies[j];
+    result.modal.generalized_masses_kg = Eigen::VectorXd::Constant(
+        modes, generalized_mass_si(section.number("generalized_mass_lbf_s2_per_in")));
+    result.modal.damping_ratios =
+        Eigen::VectorXd::Constant(modes, section.number("damping_ratio", 0.0));
     result.shapes = std::make_shared<GridModeShapes>(grid);
     return result;
 }

@@ -6,15 +6,20 @@
 
 namespace spinflex {
 namespace {
-double kernel(double r2) { return r2 > 0.0 ? 0.5 * r2 * std::log(r2) : 0.0; } // r^2 ln r
+double kernel(double r2) {
+    return r2 > 0.0 ? 0.5 * r2 * std::log(r2) : 0.0;
+} // r^2 ln r
 } // namespace
 
-ThinPlateSpline::ThinPlateSpline(const Eigen::MatrixX2d& centres, const Eigen::MatrixXd& values) : centres_(centres) {
+ThinPlateSpline::ThinPlateSpline(const Eigen::MatrixX2d& centres, const Eigen::MatrixXd& values)
+    : centres_(centres) {
     const int n = int(centres.rows());
-    if (n < 3 || values.rows() != n) throw Error("thin-plate spline: need at least 3 centres and one value each");
+    if (n < 3 || values.rows() != n)
+        throw Error("thin-plate spline: need at least 3 centres and one value each");
     Eigen::MatrixXd system = Eigen::MatrixXd::Zero(n + 3, n + 3);
     for (int i = 0; i < n; ++i) {
-        for (int j = 0; j < n; ++j) system(i, j) = kernel((centres.row(i) - centres.row(j)).squaredNorm());
+        for (int j = 0; j < n; ++j)
+            system(i, j) = kernel((centres.row(i) - centres.row(j)).squaredNorm());
         system(i, n) = system(n, i) = 1.0;
         system(i, n + 1) = system(n + 1, i) = centres(i, 0);
         system(i, n + 2) = system(n + 2, i) = centres(i, 1);

@@ -8,8 +8,10 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     try {
-        spinflex::build_mesh(spinflex::parse_gmsh(std::string(reinterpret_cast<const char*>(data), size), "fuzz.msh"),
-                             "fuzz.msh");
+        spinflex::build_mesh(
+            spinflex::parse_gmsh(std::string(reinterpret_cast<const char*>(data), size),
+                                 "fuzz.msh"),
+            "fuzz.msh");
     } catch (const spinflex::Error&) {
     }
     return 0;

@@ -8,8 +8,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     try {
-        spinflex::build_mesh(spinflex::parse_su2(std::string(reinterpret_cast<const char*>(data), size), "fuzz.su2"),
-                             "fuzz.su2");
+        spinflex::build_mesh(
+            spinflex::parse_su2(std::string(reinterpret_cast<const char*>(data), size), "fuzz.su2"),
+            "fuzz.su2");
     } catch (const spinflex::Error&) {
     }
     return 0;

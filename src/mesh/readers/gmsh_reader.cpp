@@ -20,15 +20,32 @@ struct ElementKind {
 
 bool element_kind(int gmsh_type, ElementKind& kind) {
     switch (gmsh_type) {
-    case 15: kind = {-1, 1, CellType::tetrahedron}; return true; // point
-    case 1: kind = {-1, 2, CellType::tetrahedron}; return true;  // line
-    case 2: kind = {2, 3, CellType::tetrahedron}; return true;   // triangle
-    case 3: kind = {2, 4, CellType::tetrahedron}; return true;   // quadrangle
-    case 4: kind = {3, 4, CellType::tetrahedron}; return true;
-    case 5: kind = {3, 8, CellType::hexahedron}; return true;
-    case 6: kind = {3, 6, CellType::prism}; return true;
-    case 7: kind = {3, 5, CellType::pyramid}; return true;
-    default: return false;
+    case 15:
+        kind = {-1, 1, CellType::tetrahedron};
+        return true; // point
+    case 1:
+        kind = {-1, 2, CellType::tetrahedron};
+        return true; // line
+    case 2:
+        kind = {2, 3, CellType::tetrahedron};
+        return true; // triangle
+    case 3:
+        kind = {2, 4, CellType::tetrahedron};
+        return true; // quadrangle
+    case 4:
+        kind = {3, 4, CellType::tetrahedron};
+        return true;
+    case 5:
+        kind = {3, 8, CellType::hexahedron};
+        return true;
+    case 6:
+        kind = {3, 6, CellType::prism};
+        return true;
+    case 7:
+        kind = {3, 5, CellType::pyramid};
+        return true;
+    default:
+        return false;
     }
 }
 
@@ -139,7 +156,8 @@ void GmshParser::read_entities() {
         for (long long e = 0; e < counts[dimension]; ++e) {
             const int tag = int_value("entity tag");
             const int coordinates = dimension == 0 ? 3 : 6;
-            for (int k = 0; k < coordinates; ++k) real_value("entity bounding box");
+            for (int k = 0; k < coordinates; ++k)
+                real_value("entity bounding box");
             const long long physicals = size_value("number of physical tags");
             check_count(physicals, "number of physical tags");
             for (long long p = 0; p < physicals; ++p) {
@@ -151,7 +169,8 @@ void GmshParser::read_entities() {
             if (dimension == 0) continue;
             const long long bounding = size_value("number of bounding entities");
             check_count(bounding, "number of bounding entities");
-            for (long long b = 0; b < bounding; ++b) int_value("bounding entity tag");
+            for (long long b = 0; b < bounding; ++b)
+                int_value("bounding entity tag");
         }
     }
     section_end("Entities");
@@ -176,7 +195,8 @@ void GmshParser::read_nodes() {
         const long long in_block = size_value("number of nodes in block");
         check_count(in_block, "number of nodes in block");
         tags.resize(std::size_t(in_block));
-        for (long long& tag : tags) tag = size_value("node tag");
+        for (long long& tag : tags)
+            tag = size_value("node tag");
         for (long long tag : tags) {
             Vec3 x;
             x.x = real_value("node x");
@@ -188,8 +208,8 @@ void GmshParser::read_nodes() {
         }
     }
     if (Index(mesh_.nodes.size()) != count)
-        fail("the node blocks hold " + std::to_string(mesh_.nodes.size()) + " nodes, the header says " +
-                 std::to_string(count));
+        fail("the node blocks hold " + std::to_string(mesh_.nodes.size()) +
+             " nodes, the header says " + std::to_string(count));
     have_nodes_ = true;
     section_end("Nodes");
 }
@@ -228,12 +248,13 @@ void GmshParser::read_elements() {
         }
         if (kind.dimension > 0 && kind.dimension != dimension)
             fail("element type " + std::to_string(type) + " in an entity of dimension " +
-                     std::to_string(dimension));
+                 std::to_string(dimension));
         Index marker = -1;
         if (kind.dimension == 2) {
             const auto physical = surface_physical_.find(entity);
             const int physical_tag = physical == surface_physical_.end() ? 0 : physical->second;
-            auto [it, inserted] = marker_of_physical_.emplace(physical_tag, Index(mesh_.marker_names.size()));
+            auto [it, inserted] =
+                marker_of_physical_.emplace(physical_tag, Index(mesh_.marker_names.size()));
             if (inserted) {
                 const auto named = physical_names_.find(physical_tag);
                 mesh_.marker_names.push_back(named != physical_names_.end()
@@ -256,7 +277,8 @@ void GmshParser::read_elements() {
                 mesh_.cell_source_location.push_back(location);
             } else if (kind.dimension == 2) {
                 mesh_.boundary_face_markers.push_back(marker);
-                mesh_.boundary_face_nodes.insert(mesh_.boundary_face_nodes.end(), nodes, nodes + kind.nodes);
+                mesh_.boundary_face_nodes.insert(mesh_.boundary_face_nodes.end(), nodes,
+                                                 nodes + kind.nodes);
                 mesh_.boundary_face_node_offsets.push_back(Index(mesh_.boundary_face_nodes.size()));
             }
         }
@@ -266,7 +288,8 @@ void GmshParser::read_elements() {
 
 void GmshParser::skip_section(std::string_view name) {
     const std::string end = "$End" + std::string(name.substr(1));
-    if (binary_) in_.fail_binary("section " + std::string(name) + " is not supported in binary files");
+    if (binary_)
+        in_.fail_binary("section " + std::string(name) + " is not supported in binary files");
     while (in_.token() != end) {
     }
 }
@@ -278,15 +301,21 @@ MeshInput GmshParser::parse() {
     bool have_elements = false;
     while (!in_.at_end()) {
         const std::string section(in_.token());
-        if (section == "$PhysicalNames") read_physical_names();
-        else if (section == "$Entities") read_entities();
-        else if (section == "$Nodes") read_nodes();
+        if (section == "$PhysicalNames")
+            read_physical_names();
+        else if (section == "$Entities")
+            read_entities();
+        else if (section == "$Nodes")
+            read_nodes();
         else if (section == "$Elements") {
             read_elements();
             have_elements = true;
-        } else if (section == "$PartitionedEntities") fail("partitioned MSH files are not supported");
-        else if (!section.empty() && section[0] == '$') skip_section(section);
-        else fail("expected a section name starting with '$', found '" + section + "'");
+        } else if (section == "$PartitionedEntities")
+            fail("partitioned MSH files are not supported");
+        else if (!section.empty() && section[0] == '$')
+            skip_section(section);
+        else
+            fail("expected a section name starting with '$', found '" + section + "'");
     }
     if (!have_elements) fail("no $Elements section");
     if (mesh_.cell_types.empty()) fail("no volume elements (define a Physical Volume in Gmsh)");

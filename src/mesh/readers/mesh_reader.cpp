@@ -15,8 +15,12 @@ std::string read_whole_file(const std::string& path) {
     return std::move(content).str();
 }
 
-MeshInput read_gmsh(const std::string& path) { return parse_gmsh(read_whole_file(path), path); }
-MeshInput read_su2(const std::string& path) { return parse_su2(read_whole_file(path), path); }
+MeshInput read_gmsh(const std::string& path) {
+    return parse_gmsh(read_whole_file(path), path);
+}
+MeshInput read_su2(const std::string& path) {
+    return parse_su2(read_whole_file(path), path);
+}
 
 namespace {
 struct Reader {
@@ -36,6 +40,8 @@ MeshInput read_mesh_input(const std::string& path) {
     throw Error(path + ": unknown mesh format (expected a file ending in .msh or .su2)");
 }
 
-Mesh read_mesh(const std::string& path) { return build_mesh(read_mesh_input(path), path); }
+Mesh read_mesh(const std::string& path) {
+    return build_mesh(read_mesh_input(path), path);
+}
 
 } // namespace spinflex

@@ -37,7 +37,8 @@ class Su2Parser {
         if (count <= 0) in_.fail(std::string("invalid ") + what + " " + std::to_string(count));
         if (static_cast<unsigned long long>(count) > in_.remaining())
             in_.fail(std::string(what) + "= " + std::to_string(count) + " needs more than the " +
-                     std::to_string(in_.remaining()) + " bytes left: unexpected end of file (truncated?)");
+                     std::to_string(in_.remaining()) +
+                     " bytes left: unexpected end of file (truncated?)");
     }
 
     TextCursor in_;
@@ -66,8 +67,10 @@ std::string Su2Parser::key() {
     std::string word(in_.token());
     const auto equals = word.find('=');
     if (equals == std::string::npos) {
-        if (in_.peek_token() == "=") in_.token();
-        else in_.fail("expected 'KEY=' , found '" + word + "'");
+        if (in_.peek_token() == "=")
+            in_.token();
+        else
+            in_.fail("expected 'KEY=' , found '" + word + "'");
         return word;
     }
     if (equals + 1 != word.size()) in_.fail("expected a space after '=' in '" + word + "'");
@@ -97,10 +100,18 @@ void Su2Parser::read_elements(long long count) {
         int nodes = 0;
         CellType cell{};
         switch (type) {
-        case 10: nodes = 4, cell = CellType::tetrahedron; break;
-        case 12: nodes = 8, cell = CellType::hexahedron; break;
-        case 13: nodes = 6, cell = CellType::prism; break;
-        case 14: nodes = 5, cell = CellType::pyramid; break;
+        case 10:
+            nodes = 4, cell = CellType::tetrahedron;
+            break;
+        case 12:
+            nodes = 8, cell = CellType::hexahedron;
+            break;
+        case 13:
+            nodes = 6, cell = CellType::prism;
+            break;
+        case 14:
+            nodes = 5, cell = CellType::pyramid;
+            break;
         default:
             in_.fail("unsupported volume element type " + std::to_string(type) +
                      " (expected 10 tetrahedron, 12 hexahedron, 13 prism or 14 pyramid)");
@@ -147,12 +158,15 @@ void Su2Parser::read_markers(long long count) {
         for (long long f = 0; f < faces; ++f) {
             const long long type = in_.integer("marker element type");
             int nodes = 0;
-            if (type == 5) nodes = 3;
-            else if (type == 9) nodes = 4;
+            if (type == 5)
+                nodes = 3;
+            else if (type == 9)
+                nodes = 4;
             else
                 in_.fail("unsupported marker element type " + std::to_string(type) +
                          " (expected 5 triangle or 9 quadrilateral)");
-            for (int k = 0; k < nodes; ++k) mesh_.boundary_face_nodes.push_back(node(in_.integer("face node")));
+            for (int k = 0; k < nodes; ++k)
+                mesh_.boundary_face_nodes.push_back(node(in_.integer("face node")));
             mesh_.boundary_face_markers.push_back(marker);
             mesh_.boundary_face_node_offsets.push_back(Index(mesh_.boundary_face_nodes.size()));
         }
@@ -167,7 +181,8 @@ MeshInput Su2Parser::parse() {
         const std::string name = key();
         if (name == "NDIME") {
             dimension = in_.integer("NDIME");
-            if (dimension != 3) in_.fail("NDIME= " + std::to_string(dimension) + ": spinflex reads 3D meshes only");
+            if (dimension != 3)
+                in_.fail("NDIME= " + std::to_string(dimension) + ": spinflex reads 3D meshes only");
         } else if (name == "NELEM") {
             if (dimension != 3) in_.fail("NELEM before NDIME= 3");
             const long long count = in_.integer("NELEM");
