@@ -24,12 +24,14 @@ std::vector<PartData> split_mesh(const Mesh& mesh, const std::vector<int>& cell_
     std::vector<std::vector<Index>> owned(parts), ghosts(parts);
     for (Index c = 0; c < mesh.cell_count(); ++c)
         owned[cell_part[c]].push_back(c);
-    for (Index f = 0; f < mesh.interior_face_count; ++f) {
-        const Index a = mesh.face_owner[f], b = mesh.face_neighbour[f];
-        if (cell_part[a] == cell_part[b]) continue;
-        ghosts[cell_part[a]].push_back(b);
-        ghosts[cell_part[b]].push_back(a);
-    }
+    // Ghosts: every cell of another part that shares a node with an owned cell (the
+    // stencil of the least-squares gradients; it contains the face neighbours).
+    for (Index c = 0; c < mesh.cell_count(); ++c)
+        for (Index node : mesh.nodes_of_cell(c))
+            for (Index k = mesh.node_cell_offsets[node]; k < mesh.node_cell_offsets[node + 1]; ++k) {
+                const Index other = mesh.node_cells[k];
+                if (cell_part[other] != cell_part[c]) ghosts[cell_part[c]].push_back(other);
+            }
     // A node belongs to the part of the lowest-numbered cell that uses it.
     std::vector<int> node_owner(mesh.node_count());
     for (Index n = 0; n < mesh.node_count(); ++n)

@@ -1,11 +1,12 @@
-// The distributed mesh: a rank's cells (owned first, then one layer of face-neighbour
-// ghost cells) with the nodes they use, global ids, owner ranks and the halo exchanges
-// for cell and node fields.
+// The distributed mesh: a rank's cells (owned first, then the ghost cells: every cell
+// of another rank that shares a node with an owned cell) with the nodes they use, global
+// ids, owner ranks and the halo exchanges for cell and node fields.
 //
-// One ghost layer, not two: second-order reconstruction computes gradients on owned
-// cells and exchanges them (HaloExchange with 3 x components), which costs one more
-// message per iteration but half the ghost memory and work, and makes every ghost
-// value bit-identical to its owner's, so parallel runs match serial ones.
+// Ghosts by node, not only by face: the least-squares gradients use all cells sharing a
+// node (face neighbours alone give noisy gradients on tetrahedra, with which the
+// unlimited second-order scheme amplifies round-off). Gradients are computed on owned
+// cells and exchanged (HaloExchange with 3 x components), so every ghost value is
+// bit-identical to its owner's and parallel runs match serial ones to round-off.
 //
 // Two ways in, one result: distribute_mesh (rank 0 reads and partitions at start-up)
 // and read_partition_file (each rank reads its part of a file from `spinflex

@@ -11,14 +11,15 @@ add_test(NAME generate_test_meshes
 set_tests_properties(generate_test_meshes PROPERTIES FIXTURES_SETUP meshes TIMEOUT 300)
 
 add_executable(spinflex_tests test_mesh_readers.cpp test_mesh_errors.cpp test_case_meshes.cpp
-  test_beam_model.cpp test_spinning_equations.cpp test_hlm_integrator.cpp test_modal_models.cpp)
-target_link_libraries(spinflex_tests PRIVATE spinflex_structure GTest::gtest_main)
+  test_beam_model.cpp test_spinning_equations.cpp test_hlm_integrator.cpp test_modal_models.cpp
+  test_fluxes.cpp)
+target_link_libraries(spinflex_tests PRIVATE spinflex_structure spinflex_flow GTest::gtest_main)
 target_compile_definitions(spinflex_tests PRIVATE SPINFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_test(NAME unit COMMAND spinflex_tests)
 set_tests_properties(unit PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_environment}" TIMEOUT 600)
 
-add_executable(spinflex_mpi_tests mpi_main.cpp test_parallel.cpp test_mesh_motion.cpp)
-target_link_libraries(spinflex_mpi_tests PRIVATE spinflex_motion spinflex_structure GTest::gtest)
+add_executable(spinflex_mpi_tests mpi_main.cpp test_parallel.cpp test_mesh_motion.cpp test_flow_solver.cpp)
+target_link_libraries(spinflex_mpi_tests PRIVATE spinflex_motion spinflex_structure spinflex_flow GTest::gtest)
 target_compile_definitions(spinflex_mpi_tests PRIVATE SPINFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_test(NAME mpi_1rank COMMAND ${mpirun} -np 1 $<TARGET_FILE:spinflex_mpi_tests>)
 set_tests_properties(mpi_1rank PROPERTIES FIXTURES_REQUIRED meshes FIXTURES_SETUP serial_output

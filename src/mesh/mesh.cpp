@@ -236,70 +236,68 @@ void build_connectivity(Mesh& mesh, const std::vector<Index>& boundary_offsets,
     compute_geometry(mesh);
 }
 
+namespace {
+
+// Area vector, area-weighted centroid and area of a polygon face given by its nodes; a
+// quadrilateral is four triangles about the mean of its nodes. The split depends on the
+// face's nodes only, so both cells of a face (and the swept volumes of the ALE solver)
+// see the same surface even when it is not planar.
+template <class Triangle> void for_each_triangle(const Vec3* x, int count, Triangle&& triangle) {
+    if (count == 3) {
+        triangle(x[0], x[1], x[2]);
+        return;
+    }
+    const Vec3 centre = (x[0] + x[1] + x[2] + x[3]) * 0.25;
+    for (int i = 0; i < 4; ++i) triangle(centre, x[i], x[(i + 1) % 4]);
+}
+
+} // namespace
+
 void compute_geometry(Mesh& mesh) {
     const Index cells = mesh.cell_count();
     const Index faces = mesh.face_count();
-    // Reference point of each cell: the average of its nodes. Volumes are sums of
-    // tetrahedra from this point to the face sub-triangles, so round-off stays relative
-    // to the cell size.
-    std::vector<Vec3> reference(cells);
-    for (Index c = 0; c < cells; ++c) {
-        Vec3 sum;
-        const auto cell = mesh.nodes_of_cell(c);
-        for (Index node : cell)
-            sum += mesh.nodes[node];
-        reference[c] = sum * (1.0 / double(cell.size()));
-    }
     mesh.face_area_vector.assign(faces, Vec3{});
     mesh.face_centroid.assign(faces, Vec3{});
-    mesh.cell_volume.assign(cells, 0.0);
-    std::vector<Vec3> moment(cells);
-
-    auto add_triangle = [&](Index face, const Vec3& a, const Vec3& b, const Vec3& c, Vec3& area,
-                            Vec3& weighted_centroid, double& total_area) {
-        const Vec3 s = 0.5 * cross(b - a, c - a);
-        const Vec3 centroid = (a + b + c) * (1.0 / 3.0);
-        area += s;
-        const double magnitude = norm(s);
-        weighted_centroid += centroid * magnitude;
-        total_area += magnitude;
-        const Index owner = mesh.face_owner[face];
-        const double v_owner = dot(s, centroid - reference[owner]) / 3.0;
-        mesh.cell_volume[owner] += v_owner;
-        moment[owner] += (reference[owner] + a + b + c) * (0.25 * v_owner);
-        const Index neighbour = mesh.face_neighbour[face];
-        if (neighbour >= 0) {
-            const double v_neighbour = -dot(s, centroid - reference[neighbour]) / 3.0;
-            mesh.cell_volume[neighbour] += v_neighbour;
-            moment[neighbour] += (reference[neighbour] + a + b + c) * (0.25 * v_neighbour);
-        }
-    };
-
     for (Index f = 0; f < faces; ++f) {
         const auto face = mesh.nodes_of_face(f);
-        Vec3 area, weighted_centroid;
-        double total_area = 0.0;
-        const auto& x = mesh.nodes;
-        if (face.size() == 3) {
-            add_triangle(f, x[face[0]], x[face[1]], x[face[2]], area, weighted_centroid,
-                         total_area);
-        } else {
-            // A quadrilateral is split into four triangles about the mean of its nodes:
-            // the split depends on the face only, so both cells see the same surface
-            // even when the quadrilateral is not planar.
-            const Vec3 centre = (x[face[0]] + x[face[1]] + x[face[2]] + x[face[3]]) * 0.25;
-            for (int i = 0; i < 4; ++i)
-                add_triangle(f, centre, x[face[i]], x[face[(i + 1) % 4]], area, weighted_centroid,
-                             total_area);
-        }
+        Vec3 x[4];
+        for (std::size_t i = 0; i < face.size(); ++i) x[i] = mesh.nodes[face[i]];
+        Vec3 area, weighted;
+        double total = 0.0;
+        for_each_triangle(x, int(face.size()), [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+            const Vec3 s = 0.5 * cross(b - a, c - a);
+            area += s;
+            const double magnitude = norm(s);
+            weighted += (a + b + c) * (magnitude / 3.0);
+            total += magnitude;
+        });
         mesh.face_area_vector[f] = area;
-        mesh.face_centroid[f] =
-            total_area > 0.0 ? weighted_centroid * (1.0 / total_area) : x[face[0]];
+        mesh.face_centroid[f] = total > 0.0 ? weighted * (1.0 / total) : x[0];
     }
+    // Cells from their own faces (a ghost cell's faces are not all in the face list):
+    // tetrahedra from the node average to every face triangle, so round-off stays
+    // relative to the cell size.
+    mesh.cell_volume.assign(cells, 0.0);
     mesh.cell_centroid.assign(cells, Vec3{});
-    for (Index c = 0; c < cells; ++c)
-        mesh.cell_centroid[c] =
-            mesh.cell_volume[c] != 0.0 ? moment[c] * (1.0 / mesh.cell_volume[c]) : reference[c];
+    for (Index c = 0; c < cells; ++c) {
+        const auto nodes = mesh.nodes_of_cell(c);
+        Vec3 reference;
+        for (Index node : nodes) reference += mesh.nodes[node];
+        reference *= 1.0 / double(nodes.size());
+        double volume = 0.0;
+        Vec3 moment;
+        for (const LocalFace& local : local_faces(mesh.cell_types[c])) {
+            Vec3 x[4];
+            for (int i = 0; i < local.node_count; ++i) x[i] = mesh.nodes[nodes[local.nodes[i]]];
+            for_each_triangle(x, local.node_count, [&](const Vec3& a, const Vec3& b, const Vec3& d) {
+                const double v = dot(cross(b - a, d - a), (a + b + d) * (1.0 / 3.0) - reference) / 6.0;
+                volume += v;
+                moment += (reference + a + b + d) * (0.25 * v);
+            });
+        }
+        mesh.cell_volume[c] = volume;
+        mesh.cell_centroid[c] = volume != 0.0 ? moment * (1.0 / volume) : reference;
+    }
 }
 
 Mesh build_mesh(MeshInput input, const std::string& source) {

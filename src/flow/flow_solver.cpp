@@ -1,0 +1,372 @@
+#include "flow/flow_solver.hpp"
+
+#include "core/collective_error.hpp"
+#include "flow/ale_geometry.hpp"
+#include "mesh/quality.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace spinflex {
+
+FlowSolver::FlowSolver(const Communicator& communicator, DistributedMesh& distributed, FlowSettings settings)
+    : communicator_(communicator), distributed_(distributed), settings_(std::move(settings)),
+      flux_(numerical_flux(settings_.flux)) {
+    const Mesh& mesh = distributed_.mesh;
+    if (settings_.order != 1 && settings_.order != 2) throw CollectiveError("flow: order must be 1 or 2");
+    for (const std::string& marker : mesh.marker_names) {
+        const auto it = std::find_if(settings_.boundaries.begin(), settings_.boundaries.end(),
+                                     [&](const auto& entry) { return marker_matches(marker, entry.first); });
+        if (it == settings_.boundaries.end())
+            throw CollectiveError("flow: no boundary condition for marker '" + marker +
+                                  "' (give one in the 'boundaries' section)");
+        marker_kind_.push_back(it->second);
+    }
+    const Primitive& inf = settings_.freestream;
+    const double c = sound_speed(inf, settings_.gas);
+    const double speed = norm(inf.velocity) + c;
+    const double references[5] = {inf.density, speed, speed, speed, inf.pressure};
+    std::copy(references, references + 5, reference_values_);
+    state_.assign(std::size_t(mesh.cell_count()) * 5, 0.0);
+    positions_ = mesh.nodes;
+    face_grid_flux_.assign(mesh.face_count(), 0.0);
+    swept_previous_.assign(mesh.face_count(), 0.0);
+    volume_n_ = mesh.cell_volume;
+    update_geometry_caches();
+    set_uniform(inf);
+}
+
+void FlowSolver::update_geometry_caches() {
+    if (stencil_.offsets.size() != std::size_t(distributed_.mesh.owned_cell_count) + 1)
+        stencil_ = node_stencil(distributed_.mesh);
+    lsq_ = least_squares_matrices(distributed_.mesh, stencil_);
+}
+
+void FlowSolver::set_uniform(const Primitive& q) {
+    const FlowVector u = conservative(q, settings_.gas);
+    for (std::size_t c = 0; c < state_.size() / 5; ++c)
+        for (int k = 0; k < 5; ++k) state_[5 * c + k] = u[k];
+}
+
+BoundaryKind FlowSolver::boundary_of(Index marker) const { return marker_kind_[marker]; }
+
+double FlowSolver::grid_speed(Index f) const {
+    const double w = face_grid_flux_[f];
+    return w == 0.0 ? 0.0 : w / norm(distributed_.mesh.face_area_vector[f]);
+}
+
+void FlowSolver::exchange_state() { distributed_.cell_halo.exchange(state_, 5); }
+
+void FlowSolver::compute_primitives() {
+    const Index cells = distributed_.mesh.cell_count();
+    primitives_.resize(std::size_t(cells) * 5);
+    for (Index c = 0; c < cells; ++c) {
+        const Primitive q = primitive(&state_[std::size_t(c) * 5], settings_.gas);
+        double* p = &primitives_[std::size_t(c) * 5];
+        p[0] = q.density, p[1] = q.velocity.x, p[2] = q.velocity.y, p[3] = q.velocity.z, p[4] = q.pressure;
+    }
+}
+
+namespace {
+Primitive to_primitive(const double* p) { return {p[0], {p[1], p[2], p[3]}, p[4]}; }
+void store(const Primitive& q, double* p) {
+    p[0] = q.density, p[1] = q.velocity.x, p[2] = q.velocity.y, p[3] = q.velocity.z, p[4] = q.pressure;
+}
+} // namespace
+
+void FlowSolver::compute_boundary_ghosts() {
+    const Mesh& mesh = distributed_.mesh;
+    ghosts_.resize(std::size_t(mesh.boundary_face_count()) * 5);
+    for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
+        const Vec3& s = mesh.face_area_vector[f];
+        const Vec3 unit = s * (1.0 / norm(s));
+        const Primitive inside = to_primitive(&primitives_[std::size_t(mesh.face_owner[f]) * 5]);
+        const Primitive ghost = ghost_state(boundary_of(mesh.face_marker[f]), inside, settings_.freestream, unit,
+                                            grid_speed(f), settings_.gas);
+        store(ghost, &ghosts_[std::size_t(f - mesh.interior_face_count) * 5]);
+    }
+}
+
+void FlowSolver::compute_gradients() {
+    const Mesh& mesh = distributed_.mesh;
+    least_squares_gradients(mesh, stencil_, lsq_, primitives_, ghosts_, gradients_);
+    limit_gradients(mesh, stencil_, settings_.limiter, settings_.venkatakrishnan_k, reference_values_, primitives_, ghosts_,
+                    gradients_, &frozen_limiter_, limiter_frozen_);
+    distributed_.cell_halo.exchange(gradients_, 15);
+}
+
+void FlowSolver::compute_residual() {
+    const Mesh& mesh = distributed_.mesh;
+    const Index owned = mesh.owned_cell_count;
+    residual_.assign(std::size_t(owned) * 5, 0.0);
+    const bool second = settings_.order == 2;
+    auto reconstruct = [&](Index c, const Vec3& x) {
+        const double* q = &primitives_[std::size_t(c) * 5];
+        if (!second) return to_primitive(q);
+        const double* g = &gradients_[std::size_t(c) * 15];
+        const Vec3 d = x - mesh.cell_centroid[c];
+        double r[5];
+        for (int k = 0; k < 5; ++k) r[k] = q[k] + g[3 * k] * d.x + g[3 * k + 1] * d.y + g[3 * k + 2] * d.z;
+        if (r[0] <= 0.0 || r[4] <= 0.0) return to_primitive(q); // keep positivity: first order here
+        return to_primitive(r);
+    };
+    for (Index f = 0; f < mesh.interior_face_count; ++f) {
+        const Index o = mesh.face_owner[f], n = mesh.face_neighbour[f];
+        const Vec3& s = mesh.face_area_vector[f];
+        const double area = norm(s);
+        const Vec3 unit = s * (1.0 / area);
+        const Vec3& x = mesh.face_centroid[f];
+        const FlowVector F = flux_(reconstruct(o, x), reconstruct(n, x), unit, grid_speed(f), settings_.gas);
+        double* ro = &residual_[std::size_t(o) * 5];
+        for (int k = 0; k < 5; ++k) ro[k] += F[k] * area;
+        if (n < owned) {
+            double* rn = &residual_[std::size_t(n) * 5];
+            for (int k = 0; k < 5; ++k) rn[k] -= F[k] * area;
+        }
+    }
+    for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
+        const Index o = mesh.face_owner[f];
+        const Vec3& s = mesh.face_area_vector[f];
+        const double area = norm(s);
+        const Vec3 unit = s * (1.0 / area);
+        const FlowVector F = boundary_flux(boundary_of(mesh.face_marker[f]), reconstruct(o, mesh.face_centroid[f]),
+                                           settings_.freestream, unit, grid_speed(f), flux_, settings_.gas);
+        double* ro = &residual_[std::size_t(o) * 5];
+        for (int k = 0; k < 5; ++k) ro[k] += F[k] * area;
+    }
+    if (time_step_ > 0.0) {
+        // Dual time: BDF1 on the first physical step, BDF2 after.
+        const bool bdf2 = physical_step_ > 0;
+        const double a = bdf2 ? 1.5 : 1.0, b = bdf2 ? 2.0 : 1.0, c = bdf2 ? 0.5 : 0.0;
+        for (Index i = 0; i < owned; ++i)
+            for (int k = 0; k < 5; ++k) {
+                const std::size_t j = std::size_t(i) * 5 + k;
+                double term = a * mesh.cell_volume[i] * state_[j] - b * volume_n_[i] * state_n_[j];
+                if (bdf2) term += c * volume_nm1_[i] * state_nm1_[j];
+                residual_[j] += term / time_step_;
+            }
+    }
+}
+
+void FlowSolver::compute_spectral_radii() {
+    const Mesh& mesh = distributed_.mesh;
+    face_lambda_.resize(mesh.face_count());
+    const GasModel& gas = settings_.gas;
+    for (Index f = 0; f < mesh.face_count(); ++f) {
+        const Vec3& s = mesh.face_area_vector[f];
+        const Vec3 unit = s * (1.0 / norm(s));
+        const double* a = &primitives_[std::size_t(mesh.face_owner[f]) * 5];
+        const double* b = f < mesh.interior_face_count ? &primitives_[std::size_t(mesh.face_neighbour[f]) * 5]
+                                                        : &ghosts_[std::size_t(f - mesh.interior_face_count) * 5];
+        double m[5];
+        for (int k = 0; k < 5; ++k) m[k] = 0.5 * (a[k] + b[k]);
+        const Primitive q = to_primitive(m);
+        face_lambda_[f] = std::abs(dot(q.velocity, unit) - grid_speed(f)) + sound_speed(q, gas);
+    }
+}
+
+ResidualReport FlowSolver::measure() {
+    const Mesh& mesh = distributed_.mesh;
+    double sum = 0.0;
+    for (Index i = 0; i < mesh.owned_cell_count; ++i) {
+        const double r = residual_[std::size_t(i) * 5] / mesh.cell_volume[i];
+        sum += r * r;
+    }
+    sum = communicator_.sum(sum);
+    ResidualReport report;
+    report.density_rms = std::sqrt(sum / double(distributed_.global_cell_count));
+    if (reference_residual_ <= 0.0) reference_residual_ = report.density_rms > 0 ? report.density_rms : 1.0;
+    if (first_residual_ <= 0.0) first_residual_ = reference_residual_;
+    report.relative = report.density_rms / reference_residual_;
+    if (settings_.freeze_limiter_after_orders > 0 && !limiter_frozen_ &&
+        report.density_rms / first_residual_ < std::pow(10.0, -settings_.freeze_limiter_after_orders))
+        limiter_frozen_ = true;
+    return report;
+}
+
+ResidualReport FlowSolver::iterate(double cfl) {
+    const Mesh& mesh = distributed_.mesh;
+    exchange_state();
+    compute_primitives();
+    compute_boundary_ghosts();
+    if (settings_.order == 2) compute_gradients();
+    compute_residual();
+    compute_spectral_radii();
+    const ResidualReport report = measure();
+
+    const Index owned = mesh.owned_cell_count;
+    const double omega = settings_.lusgs_relaxation;
+    const bool bdf2 = physical_step_ > 0;
+    const double unsteady_diagonal = time_step_ > 0.0 ? (bdf2 ? 1.5 : 1.0) / time_step_ : 0.0;
+    std::vector<double> diagonal(owned, 0.0);
+    for (Index i = 0; i < owned; ++i) {
+        double sum = 0.0;
+        for (Index f : mesh.faces_of_cell(i)) sum += face_lambda_[f] * norm(mesh.face_area_vector[f]);
+        // V / dtau = sum(lambda |S|) / CFL with the local pseudo-time step.
+        diagonal[i] = sum / cfl + 0.5 * omega * sum + unsteady_diagonal * mesh.cell_volume[i];
+    }
+    std::vector<double> delta(std::size_t(owned) * 5, 0.0);
+    // Off-diagonal term of neighbour j for cell i: 1/2 (dF_j . S_ij - omega lambda |S| dU_j).
+    auto add_neighbour = [&](Index i, Index f, double* sum) {
+        const Index j = mesh.face_owner[f] == i ? mesh.face_neighbour[f] : mesh.face_owner[f];
+        const double sign = mesh.face_owner[f] == i ? 1.0 : -1.0;
+        const Vec3& s = mesh.face_area_vector[f];
+        const double area = norm(s);
+        const Vec3 unit = s * (sign / area);
+        const double speed = sign * grid_speed(f);
+        const double* u = &state_[std::size_t(j) * 5];
+        const double* du = &delta[std::size_t(j) * 5];
+        double perturbed[5];
+        for (int k = 0; k < 5; ++k) perturbed[k] = u[k] + du[k];
+        const FlowVector f1 = physical_flux(primitive(perturbed, settings_.gas), unit, speed, settings_.gas);
+        const FlowVector f0 = physical_flux(primitive(u, settings_.gas), unit, speed, settings_.gas);
+        for (int k = 0; k < 5; ++k) sum[k] += 0.5 * ((f1[k] - f0[k]) * area - omega * face_lambda_[f] * area * du[k]);
+    };
+    for (Index i = 0; i < owned; ++i) { // forward sweep (lower neighbours)
+        double sum[5] = {};
+        for (Index f : mesh.faces_of_cell(i)) {
+            if (f >= mesh.interior_face_count) continue;
+            const Index j = mesh.face_owner[f] == i ? mesh.face_neighbour[f] : mesh.face_owner[f];
+            if (j < i) add_neighbour(i, f, sum);
+        }
+        for (int k = 0; k < 5; ++k)
+            delta[std::size_t(i) * 5 + k] = (-residual_[std::size_t(i) * 5 + k] - sum[k]) / diagonal[i];
+    }
+    for (Index i = owned - 1; i >= 0; --i) { // backward sweep (upper neighbours, owned only)
+        double sum[5] = {};
+        for (Index f : mesh.faces_of_cell(i)) {
+            if (f >= mesh.interior_face_count) continue;
+            const Index j = mesh.face_owner[f] == i ? mesh.face_neighbour[f] : mesh.face_owner[f];
+            if (j > i && j < owned) add_neighbour(i, f, sum);
+        }
+        for (int k = 0; k < 5; ++k) delta[std::size_t(i) * 5 + k] -= sum[k] / diagonal[i];
+    }
+    for (std::size_t k = 0; k < delta.size(); ++k) state_[k] += delta[k];
+    check_state();
+    return report;
+}
+
+ResidualReport FlowSolver::explicit_step(double cfl) {
+    const Mesh& mesh = distributed_.mesh;
+    exchange_state();
+    compute_primitives();
+    compute_boundary_ghosts();
+    if (settings_.order == 2) compute_gradients();
+    compute_residual();
+    compute_spectral_radii();
+    const ResidualReport report = measure();
+    for (Index i = 0; i < mesh.owned_cell_count; ++i) {
+        double sum = 0.0;
+        for (Index f : mesh.faces_of_cell(i)) sum += face_lambda_[f] * norm(mesh.face_area_vector[f]);
+        const double step = cfl / sum; // dtau / V
+        for (int k = 0; k < 5; ++k) state_[std::size_t(i) * 5 + k] -= step * residual_[std::size_t(i) * 5 + k];
+    }
+    check_state();
+    return report;
+}
+
+void FlowSolver::check_state() const {
+    const Mesh& mesh = distributed_.mesh;
+    Index bad = -1;
+    for (Index i = 0; i < mesh.owned_cell_count && bad < 0; ++i) {
+        const Primitive q = primitive(&state_[std::size_t(i) * 5], settings_.gas);
+        if (!(q.density > 0.0) || !(q.pressure > 0.0) || !std::isfinite(q.density + q.pressure)) bad = i;
+    }
+    if (!communicator_.any(bad >= 0)) return;
+    std::vector<double> mine;
+    if (bad >= 0) {
+        const Primitive q = primitive(&state_[std::size_t(bad) * 5], settings_.gas);
+        const Vec3& x = mesh.cell_centroid[bad];
+        mine = {double(mesh.cell_global_ids.empty() ? bad : mesh.cell_global_ids[bad]), x.x, x.y, x.z, q.density,
+                q.pressure};
+    }
+    const auto all = communicator_.all_gather(mine);
+    char message[320];
+    std::snprintf(message, sizeof message,
+                  "the flow diverged: cell %lld at (%.4f, %.4f, %.4f) m has density %.4g kg/m^3 and pressure %.4g Pa "
+                  "(lower the CFL number, start first order or with the Rusanov flux)",
+                  (long long)all[0] + 1, all[1], all[2], all[3], all[4], all[5]);
+    throw FlowDivergence(message, GlobalIndex(all[0]), {all[1], all[2], all[3]});
+}
+
+void FlowSolver::begin_physical_step(double dt) {
+    Mesh& mesh = distributed_.mesh;
+    if (!(dt > 0.0)) throw Error("flow: physical time step must be positive");
+    if (time_step_ > 0.0 && std::abs(dt - time_step_) > 1e-12 * dt)
+        throw Error("flow: BDF2 needs a constant physical time step");
+    state_nm1_ = state_n_;
+    state_n_ = state_;
+    volume_nm1_ = volume_n_;
+    volume_n_.assign(mesh.cell_volume.begin(), mesh.cell_volume.end());
+    bool moved = false;
+    for (Index n = 0; n < mesh.node_count() && !moved; ++n)
+        moved = mesh.nodes[n].x != positions_[n].x || mesh.nodes[n].y != positions_[n].y ||
+                mesh.nodes[n].z != positions_[n].z;
+    std::vector<double> swept(mesh.face_count(), 0.0);
+    if (moved) {
+        // volume_n_ must be the volume at the old positions: recompute from them.
+        std::vector<Vec3> current = mesh.nodes;
+        mesh.nodes = positions_;
+        compute_geometry(mesh);
+        volume_n_.assign(mesh.cell_volume.begin(), mesh.cell_volume.end());
+        mesh.nodes = current;
+        compute_geometry(mesh);
+        swept = swept_volumes(mesh, positions_, mesh.nodes);
+        positions_ = mesh.nodes;
+        update_geometry_caches();
+    }
+    const bool bdf2 = physical_step_ > 0;
+    for (Index f = 0; f < mesh.face_count(); ++f)
+        face_grid_flux_[f] = bdf2 ? (3.0 * swept[f] - swept_previous_[f]) / (2.0 * dt) : swept[f] / dt;
+    swept_previous_ = swept;
+    time_step_ = dt;
+    reference_residual_ = -1.0;
+}
+
+void FlowSolver::end_physical_step() { ++physical_step_; }
+
+double FlowSolver::dynamic_pressure() const {
+    const Primitive& inf = settings_.freestream;
+    return 0.5 * inf.density * dot(inf.velocity, inf.velocity);
+}
+
+ForceReport FlowSolver::forces(const std::string& marker, const Vec3& reference) const {
+    const Mesh& mesh = distributed_.mesh;
+    std::vector<double> sums(6, 0.0);
+    const double p_inf = settings_.freestream.pressure;
+    for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
+        if (!marker_matches(mesh.marker_names[mesh.face_marker[f]], marker)) continue;
+        const double p = primitive(&state_[std::size_t(mesh.face_owner[f]) * 5], settings_.gas).pressure;
+        const Vec3 force = mesh.face_area_vector[f] * (p - p_inf); // S points into the body
+        const Vec3 moment = cross(mesh.face_centroid[f] - reference, force);
+        sums[0] += force.x, sums[1] += force.y, sums[2] += force.z;
+        sums[3] += moment.x, sums[4] += moment.y, sums[5] += moment.z;
+    }
+    communicator_.sum_in_place(sums);
+    return {{sums[0], sums[1], sums[2]}, {sums[3], sums[4], sums[5]}};
+}
+
+std::vector<double> FlowSolver::generalized_forces(const std::vector<std::vector<Vec3>>& shapes) const {
+    const Mesh& mesh = distributed_.mesh;
+    std::vector<double> Q(shapes.size(), 0.0);
+    const double p_inf = settings_.freestream.pressure;
+    for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
+        const double p = primitive(&state_[std::size_t(mesh.face_owner[f]) * 5], settings_.gas).pressure;
+        const Vec3 force = mesh.face_area_vector[f] * (p - p_inf);
+        for (std::size_t j = 0; j < shapes.size(); ++j) Q[j] += dot(force, shapes[j][f - mesh.interior_face_count]);
+    }
+    communicator_.sum_in_place(Q);
+    return Q;
+}
+
+std::vector<double> FlowSolver::pressure_coefficients() const {
+    const Mesh& mesh = distributed_.mesh;
+    std::vector<double> cp;
+    const double q = dynamic_pressure(), p_inf = settings_.freestream.pressure;
+    for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f)
+        cp.push_back((primitive(&state_[std::size_t(mesh.face_owner[f]) * 5], settings_.gas).pressure - p_inf) / q);
+    return cp;
+}
+
+} // namespace spinflex

@@ -1,0 +1,138 @@
+// Cell-centred finite-volume solver of the unsteady Euler equations in ALE form on a
+// rank's part of a hybrid mesh: numerical flux by name (Roe, AUSM+, Rusanov), first- or
+// second-order MUSCL (least-squares gradients, Venkatakrishnan or Barth-Jespersen
+// limiter, optionally frozen), boundary conditions per marker, matrix-free LU-SGS
+// (symmetric Gauss-Seidel with the spectral-radius diagonal, Jameson & Yoon) in pseudo
+// time with local time steps, steady or dual time stepping with BDF2 in physical time
+// (BDF1 on the first step), and the geometric conservation law on moving meshes.
+//
+// Parallel: the state and the limited gradients are exchanged before every residual;
+// the LU-SGS sweeps run within each rank with the ghost corrections lagged (zero).
+#pragma once
+
+#include "core/error.hpp"
+#include "flow/bc/boundary_condition.hpp"
+#include "flow/flux/flux.hpp"
+#include "flow/gradients.hpp"
+#include "partition/distributed_mesh.hpp"
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace spinflex {
+
+struct FlowSettings {
+    GasModel gas;
+    Primitive freestream;
+    std::string flux = "roe";
+    int order = 2;
+    Limiter limiter = Limiter::venkatakrishnan;
+    double venkatakrishnan_k = 5.0;
+    // Freeze the limiter once the residual has fallen this many orders (<= 0: never).
+    double freeze_limiter_after_orders = 0.0;
+    // Boundary condition of each marker: (marker name or prefix, condition).
+    std::vector<std::pair<std::string, BoundaryKind>> boundaries;
+    double lusgs_relaxation = 1.0; // omega >= 1 of the LU-SGS diagonal
+};
+
+struct ResidualReport {
+    double density_rms = 0.0; // RMS over all cells of (residual of rho) / volume, kg/(m^3 s)
+    double relative = 1.0;    // density_rms over the first one of the run (or the step)
+};
+
+// A cell whose density or pressure became non-positive or not finite.
+class FlowDivergence : public Error {
+  public:
+    FlowDivergence(const std::string& message, GlobalIndex cell, Vec3 location)
+        : Error(message), cell_(cell), location_(location) {}
+    GlobalIndex cell() const { return cell_; }
+    Vec3 location() const { return location_; }
+
+  private:
+    GlobalIndex cell_;
+    Vec3 location_;
+};
+
+struct ForceReport {
+    Vec3 force_N, moment_Nm; // pressure (p - p_inf) force on the body and its moment
+};
+
+class FlowSolver {
+  public:
+    FlowSolver(const Communicator& communicator, DistributedMesh& mesh, FlowSettings settings);
+
+    void set_uniform(const Primitive& state);
+    std::vector<double>& state() { return state_; } // 5 conservative values per local cell
+    const std::vector<double>& state() const { return state_; }
+    const Mesh& mesh() const { return distributed_.mesh; }
+    const FlowSettings& settings() const { return settings_; }
+
+    // One LU-SGS pseudo-time iteration (steady, or a sub-iteration of the current
+    // physical step). Collective.
+    ResidualReport iterate(double cfl);
+    // One explicit forward-Euler step with local time steps (verification only).
+    ResidualReport explicit_step(double cfl);
+
+    // Physical time: starts step n+1 of size dt. If the mesh nodes moved since the last
+    // step (by MeshMotion or a prescribed motion), the swept volumes and face grid fluxes
+    // are formed here (BDF2 geometric conservation law).
+    void begin_physical_step(double dt);
+    void end_physical_step();
+    bool unsteady() const { return time_step_ > 0.0; }
+    long long physical_step() const { return physical_step_; }
+    void reset_residual_reference() { reference_residual_ = -1.0; }
+
+    // Pressure force and moment on the markers matching `marker` about `reference`.
+    ForceReport forces(const std::string& marker, const Vec3& reference) const;
+    // Generalized forces Q_j = sum over faces of (p - p_inf) S . phi_j(face); shapes[j]
+    // holds phi_j at the rank's boundary faces (index f - interior_face_count).
+    std::vector<double> generalized_forces(const std::vector<std::vector<Vec3>>& shapes) const;
+    // (p - p_inf) / q_inf at every boundary face of the rank.
+    std::vector<double> pressure_coefficients() const;
+    double dynamic_pressure() const;
+
+    // Checks density and pressure of the owned cells; throws FlowDivergence (collective).
+    void check_state() const;
+
+    // For checkpoints: previous time levels (unsteady).
+    const std::vector<double>& limited_gradients() const { return gradients_; } // 15 per cell
+    std::vector<double>& previous_state() { return state_n_; }
+    std::vector<double>& older_state() { return state_nm1_; }
+
+  private:
+    void update_geometry_caches();
+    void exchange_state();
+    void compute_primitives();
+    void compute_boundary_ghosts();
+    void compute_gradients();
+    void compute_residual();   // residual_ of the owned cells (spatial + unsteady terms)
+    void compute_spectral_radii();
+    BoundaryKind boundary_of(Index marker) const;
+    double grid_speed(Index face) const;
+    ResidualReport measure();
+
+    const Communicator& communicator_;
+    DistributedMesh& distributed_;
+    FlowSettings settings_;
+    NumericalFlux flux_;
+    std::vector<BoundaryKind> marker_kind_;
+    double reference_values_[5];
+
+    GradientStencil stencil_;
+    std::vector<double> state_, primitives_, gradients_, ghosts_, residual_, lsq_;
+    std::vector<double> face_lambda_, frozen_limiter_;
+    bool limiter_frozen_ = false;
+    double reference_residual_ = -1.0, first_residual_ = -1.0;
+
+    // ALE / dual time
+    std::vector<Vec3> positions_;             // node positions of the current geometry
+    std::vector<double> face_grid_flux_;      // W_f, m^3/s along the area vector
+    std::vector<double> swept_previous_;      // dV_f of the previous step
+    std::vector<double> volume_n_, volume_nm1_, state_n_, state_nm1_;
+    double time_step_ = 0.0;
+    long long physical_step_ = 0;
+};
+
+} // namespace spinflex

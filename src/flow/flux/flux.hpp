@@ -1,0 +1,30 @@
+// Numerical fluxes of the ALE Euler equations, one file each, registered by name:
+// "roe" (with Harten's entropy fix), "ausm_plus" (Liou 1996), "rusanov". Every flux is
+// per unit face area through a face of unit normal n moving with normal grid speed
+// grid_speed = v_grid . n: the convective terms use the relative normal velocity
+// u . n - grid_speed, the energy flux carries p grid_speed (+ p (u.n - ...) as usual).
+#pragma once
+
+#include "flow/gas.hpp"
+
+#include <string>
+
+namespace spinflex {
+
+using NumericalFlux = FlowVector (*)(const Primitive& left, const Primitive& right, const Vec3& normal,
+                                     double grid_speed, const GasModel& gas);
+
+FlowVector roe_flux(const Primitive& left, const Primitive& right, const Vec3& normal, double grid_speed,
+                    const GasModel& gas);
+FlowVector ausm_plus_flux(const Primitive& left, const Primitive& right, const Vec3& normal, double grid_speed,
+                          const GasModel& gas);
+FlowVector rusanov_flux(const Primitive& left, const Primitive& right, const Vec3& normal, double grid_speed,
+                        const GasModel& gas);
+
+// The exact ALE flux of one state: [rho V_r, rho u V_r + p n, rho E V_r + p u.n], V_r = u.n - grid_speed.
+FlowVector physical_flux(const Primitive& state, const Vec3& normal, double grid_speed, const GasModel& gas);
+
+// By name ("roe", "ausm_plus", "rusanov"); throws with the list of valid names.
+NumericalFlux numerical_flux(const std::string& name);
+
+} // namespace spinflex

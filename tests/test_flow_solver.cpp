@@ -1,0 +1,272 @@
+// The ALE Euler solver on 1 or 2 ranks: freestream preservation on a moving, deforming
+// mesh (geometric conservation law), the supersonic wedge against the exact oblique
+// shock, the Sod shock tube with dual time stepping against the exact Riemann solution,
+// and 1-rank versus 2-rank results.
+#include "core/constants.hpp"
+#include "flow/flow_solver.hpp"
+#include "flow_test_support.hpp"
+#include "io/hdf5_file.hpp"
+#include "motion/rigid_motion.hpp"
+#include "mpi_test_support.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+using namespace spinflex;
+using spinflex::test::output_dir;
+using spinflex::test::world;
+
+namespace {
+
+Primitive freestream_of(double mach, double pressure, double temperature, double alpha, double beta,
+                        const GasModel& gas) {
+    const double density = pressure / (gas.gas_constant_J_per_kgK * temperature);
+    const double speed = mach * std::sqrt(gas.gamma * pressure / density);
+    return {density,
+            {speed * std::cos(alpha) * std::cos(beta), -speed * std::sin(beta), speed * std::sin(alpha) * std::cos(beta)},
+            pressure};
+}
+
+// Values of the owned cells in global order, from every rank (on rank 0).
+std::vector<double> gather_global(const DistributedMesh& distributed, const std::vector<double>& values, int components) {
+    const Mesh& mesh = distributed.mesh;
+    std::vector<double> mine;
+    for (Index c = 0; c < mesh.owned_cell_count; ++c) {
+        mine.push_back(double(mesh.cell_global_ids[c]));
+        for (int k = 0; k < components; ++k) mine.push_back(values[std::size_t(c) * components + k]);
+    }
+    const auto all = world().all_gather(mine);
+    std::vector<double> result(std::size_t(distributed.global_cell_count) * components);
+    for (std::size_t p = 0; p < all.size(); p += components + 1)
+        for (int k = 0; k < components; ++k) result[std::size_t(all[p]) * components + k] = all[p + 1 + k];
+    return result;
+}
+
+// Writes this run's values (rank 0) and, on 2 ranks, returns the 1-rank run's ones.
+std::vector<double> compare_with_serial(const std::string& name, const std::vector<double>& global) {
+    const std::string path = output_dir() + "/" + name + "_" + std::to_string(world().size()) + ".h5";
+    if (world().is_root()) Hdf5File(path, Hdf5Mode::create).write<double>("/values", global);
+    if (world().size() == 1 || !world().is_root()) return {};
+    const std::string serial = output_dir() + "/" + name + "_1.h5";
+    if (!std::filesystem::exists(serial)) {
+        ADD_FAILURE() << "run the 1-rank test first (" << serial << ")";
+        return {};
+    }
+    return Hdf5File(serial, Hdf5Mode::read).read<double>("/values");
+}
+
+double l1_relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+    double difference = 0.0, size = 0.0;
+    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) difference += std::abs(a[i] - b[i]), size += std::abs(b[i]);
+    return difference / size;
+}
+
+double max_relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+    double worst = 0.0, scale = 0.0;
+    for (double v : b) scale = std::max(scale, std::abs(v));
+    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
+    return worst / scale;
+}
+
+} // namespace
+
+TEST(FlowSolver, FreestreamIsPreservedOnARotatingDeformingMesh) {
+    DistributedMesh distributed = distribute_mesh(world(), test::mesh("freestream_box.msh"));
+    GasModel gas;
+    FlowSettings settings;
+    settings.freestream = freestream_of(0.6, 5e4, 250.0, 0.3, 0.2, gas);
+    settings.boundaries = {{"farfield", BoundaryKind::farfield}};
+    for (const char* flux : {"roe", "ausm_plus"}) {
+        settings.flux = flux;
+        Mesh& mesh = distributed.mesh;
+        const std::vector<Vec3> initial = mesh.nodes;
+        FlowSolver solver(world(), distributed, settings);
+        const FlowVector reference = conservative(settings.freestream, gas);
+        const double dt = 0.01;
+        for (int step = 1; step <= 50; ++step) {
+            const double t = step * dt;
+            // Rigid rotation about a tilted axis plus a smooth non-uniform deformation.
+            const Eigen::Matrix3d R = body_to_inertial({0.8 * t, 0.5 * t, -0.3 * t});
+            for (Index n = 0; n < mesh.node_count(); ++n) {
+                const Vec3& x = initial[n];
+                const double bump = 0.04 * std::sin(2 * constants::pi * t) * std::sin(constants::pi * x.x) *
+                                    std::sin(constants::pi * x.y) * std::sin(constants::pi * x.z);
+                const Eigen::Vector3d moved = R * Eigen::Vector3d(x.x - 0.5 + bump, x.y - 0.5 - 0.5 * bump, x.z - 0.5);
+                mesh.nodes[n] = {moved.x() + 0.5, moved.y() + 0.5, moved.z() + 0.5 + 0.1 * t};
+            }
+            solver.begin_physical_step(dt);
+            for (int sub = 0; sub < 4; ++sub) solver.iterate(20.0);
+            solver.end_physical_step();
+        }
+        double worst = 0.0;
+        const double scales[5] = {reference[0], std::abs(reference[0]) * 300, std::abs(reference[0]) * 300,
+                                  std::abs(reference[0]) * 300, reference[4]};
+        for (Index c = 0; c < mesh.owned_cell_count; ++c)
+            for (int k = 0; k < 5; ++k)
+                worst = std::max(worst, std::abs(solver.state()[std::size_t(c) * 5 + k] - reference[k]) / scales[k]);
+        worst = world().max(worst);
+        if (world().is_root()) std::printf("[ info ] %s: freestream after 50 BDF2 steps: max relative change %.2e\n", flux, worst);
+        EXPECT_LT(worst, 1e-12) << flux;
+        mesh.nodes = initial;
+        compute_geometry(mesh);
+    }
+}
+
+TEST(FlowSolver, SupersonicWedgeMatchesTheExactObliqueShock) {
+    DistributedMesh distributed = distribute_mesh(world(), test::mesh("wedge.msh"));
+    GasModel gas;
+    FlowSettings settings;
+    settings.freestream = freestream_of(2.5, 1e5, 300.0, 0.0, 0.0, gas);
+    settings.flux = "roe";
+    settings.order = 2;
+    settings.boundaries = {{"wall", BoundaryKind::slip_wall},
+                           {"inflow", BoundaryKind::supersonic_inflow},
+                           {"top", BoundaryKind::farfield},
+                           {"outflow", BoundaryKind::supersonic_outflow},
+                           {"symmetry", BoundaryKind::symmetry}};
+    FlowSolver solver(world(), distributed, settings);
+    ResidualReport report;
+    int iterations = 0;
+    for (; iterations < 3000; ++iterations) {
+        const double cfl = std::min(50.0, 2.0 + 0.5 * iterations);
+        report = solver.iterate(cfl);
+        if (report.relative < 1e-8) break;
+    }
+    if (world().is_root())
+        std::printf("[ info ] wedge: residual fell %.1f orders in %d LU-SGS iterations\n", -std::log10(report.relative),
+                    iterations);
+    EXPECT_LT(report.relative, 1e-8);
+    // Wall pressure on the ramp away from the corner: the post-shock plateau.
+    const Mesh& mesh = distributed.mesh;
+    std::vector<double> sums{0.0, 0.0};
+    for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
+        if (mesh.marker_names[mesh.face_marker[f]] != "wall" || mesh.face_centroid[f].x < 0.9) continue;
+        sums[0] += primitive(&solver.state()[std::size_t(mesh.face_owner[f]) * 5], gas).pressure;
+        sums[1] += 1.0;
+    }
+    world().sum_in_place(sums);
+    const double ratio = sums[0] / sums[1] / settings.freestream.pressure;
+    if (world().is_root()) std::printf("[ info ] wedge: plateau p2/p1 = %.4f (exact 1.8639)\n", ratio);
+    EXPECT_NEAR(ratio, 1.8639, 0.01 * 1.8639);
+    // Shock angle: where the pressure crosses (p1 + p2) / 2 between cells near y = 0.6.
+    std::vector<double> crossing{0.0, 0.0};
+    const double middle = 0.5 * (1.0 + 1.8639) * settings.freestream.pressure;
+    for (Index f = 0; f < mesh.interior_face_count; ++f) {
+        const Index a = mesh.face_owner[f], b = mesh.face_neighbour[f];
+        const Vec3 &xa = mesh.cell_centroid[a], &xb = mesh.cell_centroid[b];
+        if (std::abs(xa.y - 0.6) > 0.05 || std::abs(xb.y - 0.6) > 0.05 || a >= mesh.owned_cell_count) continue;
+        const double pa = primitive(&solver.state()[std::size_t(a) * 5], gas).pressure;
+        const double pb = primitive(&solver.state()[std::size_t(b) * 5], gas).pressure;
+        if ((pa - middle) * (pb - middle) >= 0.0) continue;
+        const double t = (middle - pa) / (pb - pa);
+        const Vec3 x = xa + (xb - xa) * t;
+        crossing[0] += std::atan2(x.y, x.x - 0.5) * 180.0 / constants::pi;
+        crossing[1] += 1.0;
+    }
+    world().sum_in_place(crossing);
+    ASSERT_GT(crossing[1], 0.0);
+    const double angle = crossing[0] / crossing[1];
+    if (world().is_root()) std::printf("[ info ] wedge: shock angle %.2f deg (exact 31.85)\n", angle);
+    EXPECT_NEAR(angle, 31.85, 1.0);
+    // The converged state on 2 ranks equals the 1-rank one to the convergence level.
+    const auto global = gather_global(distributed, solver.state(), 5);
+    const auto serial = compare_with_serial("wedge", global);
+    if (!serial.empty()) {
+        EXPECT_LT(max_relative_difference(global, serial), 1e-8);
+    }
+}
+
+TEST(FlowSolver, ExplicitStepsAreTheSameOnOneAndTwoRanks) {
+    // First order on the missile, second order (gradients, limiter, ghost geometry) on
+    // the wedge: only the order of the face sums differs, so the results agree to round-off.
+    struct Case {
+        const char* mesh;
+        int order;
+        const char* name;
+    };
+    for (const Case& run : {Case{"missile_coarse.msh", 1, "explicit_missile"}, Case{"wedge.msh", 2, "explicit_wedge"}}) {
+        DistributedMesh distributed = distribute_mesh(world(), test::mesh(run.mesh));
+        GasModel gas;
+        FlowSettings settings;
+        settings.freestream = freestream_of(2.5, 35600.0, 236.15, 2.07 * constants::pi / 180, 0.0, gas);
+        settings.flux = "ausm_plus";
+        settings.order = run.order;
+        settings.boundaries = {{"wall", BoundaryKind::slip_wall},           {"farfield", BoundaryKind::farfield},
+                               {"inflow", BoundaryKind::supersonic_inflow}, {"outflow", BoundaryKind::supersonic_outflow},
+                               {"top", BoundaryKind::farfield},             {"symmetry", BoundaryKind::symmetry}};
+        FlowSolver solver(world(), distributed, settings);
+        for (int i = 0; i < 20; ++i) solver.explicit_step(0.5);
+        const auto global = gather_global(distributed, solver.state(), 5);
+        const auto serial = compare_with_serial(run.name, global);
+        if (!serial.empty()) {
+            EXPECT_LT(max_relative_difference(global, serial), 1e-13) << run.mesh;
+        }
+    }
+}
+
+TEST(FlowSolver, SodShockTubeWithDualTimeConvergesToTheExactSolution) {
+    const test::ExactRiemann exact({1.0, 0.0, 1.0}, {0.125, 0.0, 0.1}, 1.4);
+    EXPECT_NEAR(exact.star_pressure(), 0.30313, 1e-5); // Toro, table 4.2
+    std::vector<double> errors;
+    for (int cells : {50, 100, 200}) {
+        const std::string path = output_dir() + "/tube_" + std::to_string(cells) + ".su2";
+        if (world().is_root()) test::write_box_su2(path, cells, 1, 1, 1.0, 0.02, 0.02);
+        world().barrier();
+        DistributedMesh distributed = distribute_mesh(world(), path);
+        FlowSettings settings;
+        settings.freestream = {1.0, {0.0, 0.0, 0.0}, 1.0};
+        settings.flux = "roe";
+        settings.boundaries = {{"xmin", BoundaryKind::supersonic_outflow},
+                               {"xmax", BoundaryKind::supersonic_outflow},
+                               {"sides", BoundaryKind::symmetry}};
+        FlowSolver solver(world(), distributed, settings);
+        const Mesh& mesh = distributed.mesh;
+        for (Index c = 0; c < mesh.cell_count(); ++c) {
+            const bool left = mesh.cell_centroid[c].x < 0.5;
+            const FlowVector u = conservative({left ? 1.0 : 0.125, {0, 0, 0}, left ? 1.0 : 0.1}, settings.gas);
+            for (int k = 0; k < 5; ++k) solver.state()[std::size_t(c) * 5 + k] = u[k];
+        }
+        const double dt = 0.2 / cells; // physical CFL about 0.37 at the shock
+        int most = 0;
+        for (int step = 0; step < cells; ++step) {
+            solver.begin_physical_step(dt);
+            int sub = 0;
+            for (; sub < 40; ++sub)
+                if (solver.iterate(10.0).relative < 1e-4) break;
+            most = std::max(most, sub + 1);
+            solver.end_physical_step();
+        }
+        double error = 0.0;
+        for (Index c = 0; c < mesh.owned_cell_count; ++c) {
+            const double x = mesh.cell_centroid[c].x;
+            const double rho = solver.state()[std::size_t(c) * 5];
+            error += std::abs(rho - exact.sample((x - 0.5) / 0.2).density) * mesh.cell_volume[c];
+        }
+        error = world().sum(error) / (0.02 * 0.02); // per unit cross-section: L1 over x in [0, 1]
+        if (world().is_root())
+            std::printf("[ info ] Sod, %d cells: L1 density error %.4e, at most %d sub-iterations per step\n", cells,
+                        error, most);
+        errors.push_back(error);
+        if (cells == 100) {
+            const auto global = gather_global(distributed, solver.state(), 5);
+            const auto serial = compare_with_serial("sod", global);
+            // Unsteady runs agree to the sub-iteration convergence (relative drop 1e-4):
+            // in L1 (pointwise, a shock shifted by a fraction of a cell differs by O(1)).
+            if (!serial.empty()) {
+                const double l1 = l1_relative_difference(global, serial);
+                std::printf("[ info ] Sod, 100 cells: 2 ranks vs 1 rank: L1 %.2e, max %.2e\n", l1,
+                            max_relative_difference(global, serial));
+                EXPECT_LT(l1, 1e-4);
+            }
+        }
+    }
+    // A second-order scheme with a limiter gives about 5e-3 at 100 cells (Toro, ch. 13-14);
+    // the error of a solution with discontinuities falls at least with h^(1/2).
+    EXPECT_LT(errors[1], 8e-3);
+    EXPECT_LT(errors[1], errors[0] / std::sqrt(2.0));
+    EXPECT_LT(errors[2], errors[1] / std::sqrt(2.0));
+}
