@@ -71,7 +71,8 @@ target_link_libraries(spinflex_io PUBLIC spinflex_partition)
 add_library(spinflex_flow STATIC src/flow/flux/physical_flux.cpp src/flow/flux/roe.cpp
   src/flow/flux/ausm_plus.cpp src/flow/flux/rusanov.cpp src/flow/bc/boundary_condition.cpp src/flow/bc/slip_wall.cpp
   src/flow/bc/symmetry.cpp src/flow/bc/farfield.cpp src/flow/bc/supersonic_inflow.cpp
-  src/flow/bc/supersonic_outflow.cpp src/flow/gradients.cpp src/flow/ale_geometry.cpp src/flow/flow_solver.cpp)
+  src/flow/bc/supersonic_outflow.cpp src/flow/gradients.cpp src/flow/ale_geometry.cpp src/flow/flow_solver.cpp
+  src/flow/flow_config.cpp)
 target_link_libraries(spinflex_flow PUBLIC spinflex_io Eigen3::Eigen)
 
 add_library(spinflex_motion STATIC src/motion/rigid_motion.cpp src/motion/rbf_basis.cpp src/motion/point_grid.cpp
@@ -86,7 +87,7 @@ add_library(spinflex_structure STATIC
 target_link_libraries(spinflex_structure PUBLIC spinflex_io Eigen3::Eigen yaml-cpp)
 
 add_executable(spinflex src/app/main.cpp src/app/command_info.cpp src/app/command_partition.cpp
-  src/app/command_run.cpp src/app/command_modes.cpp)
+  src/app/command_run.cpp src/app/command_modes.cpp src/app/flow_run.cpp)
 target_include_directories(spinflex PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(spinflex PRIVATE spinflex_structure spinflex_motion spinflex_flow)
 

@@ -88,5 +88,40 @@ YAML
 check "a bad mesh on 2 ranks ends the job (no hang)" expect_exit 1 timeout 60 "${mpirun[@]}" -np 2 "$spinflex" run "$work/bad_mesh.yaml"
 check "with one message" test "$(grep -c 'spinflex: error' "$work/err.txt")" -eq 1
 
+# Flow: the supersonic wedge converges on 2 ranks; a restart continues bit for bit.
+flow_case() { # name iterations [restart file]
+  cat > "$work/$1.yaml" <<YAML
+case: $1
+mesh:
+  file: $meshes/wedge.msh
+freestream: {mach: 2.5, pressure: 100000.0, temperature: 300.0}
+numerics: {flux: roe, order: 2}
+boundaries: {wall: slip_wall, inflow: supersonic_inflow, top: farfield, outflow: supersonic_outflow, symmetry: symmetry}
+time: {mode: steady, cfl: 50, cfl_start: 2, cfl_ramp_iterations: 100, max_iterations: $2, residual_drop_orders: 12}
+output: {directory: $work/flow, progress_every: 20}
+YAML
+  if [ -n "${3:-}" ]; then printf 'restart:\n  file: %s\n' "$3" >> "$work/$1.yaml"; fi
+}
+flow_case wedge_full 120
+# (exit 3: the iteration limit came before the 12 orders asked, as intended here)
+check "wedge flow on 2 ranks" expect_exit 3 "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_full.yaml"
+check_output "prints residuals and forces" "$work/out.txt" "iter .* res .* orders.* CX"
+flow_case wedge_first 70
+check "wedge, first 70 iterations" expect_exit 3 "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_first.yaml"
+cp "$work/flow/wedge_first_checkpoint.h5" "$work/flow/restart_from.h5"
+flow_case wedge_second 50 "$work/flow/restart_from.h5"
+check "wedge, 50 more after a restart" expect_exit 3 "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_second.yaml"
+check "restart continues bit for bit" h5diff "$work/flow/wedge_full_checkpoint.h5" "$work/flow/wedge_second_checkpoint.h5" /fields/state /fields/state
+check "the history has one row per iteration" test -s "$work/flow/wedge_full_history.h5"
+cat > "$work/bad_flow.yaml" <<YAML
+mesh: {file: $meshes/wedge.msh}
+freestream: {mach: 0.8, pressure: 100000.0, temperature: 300.0}
+boundaries: {wall: slip_wall, inflow: supersonic_inflow, top: farfield, outflow: supersonic_outflow, symmetry: symmetry}
+time: {mode: steady}
+output: {directory: $work/flow}
+YAML
+check "supersonic inflow at Mach 0.8 is refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
+check_output "and says why" "$work/err.txt" "supersonic_inflow needs a free-stream Mach number above 1"
+
 echo "cli: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

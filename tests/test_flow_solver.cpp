@@ -260,7 +260,8 @@ TEST(FlowSolver, SodShockTubeWithDualTimeConvergesToTheExactSolution) {
                 const double l1 = l1_relative_difference(global, serial);
                 std::printf("[ info ] Sod, 100 cells: 2 ranks vs 1 rank: L1 %.2e, max %.2e\n", l1,
                             max_relative_difference(global, serial));
-                EXPECT_LT(l1, 1e-4);
+                EXPECT_LT(l1, 1e-5);
+                EXPECT_LT(max_relative_difference(global, serial), 1e-4);
             }
         }
     }

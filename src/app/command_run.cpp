@@ -2,6 +2,8 @@
 // pre-partitioned file), check it in parallel, verify a halo exchange, and write the
 // partition id and cell volume to HDF5 + XDMF. Later issues add the coupled run.
 #include "app/commands.hpp"
+#include "app/flow_run.hpp"
+#include "flow/flow_config.hpp"
 #include "core/collective_error.hpp"
 #include "core/yaml_config.hpp"
 #include "io/field_writer.hpp"
@@ -18,12 +20,15 @@ namespace spinflex::app {
 namespace {
 
 struct RunConfig {
-    std::string mesh, partition_file, output_directory, name;
+    std::string mesh, partition_file, output_directory, name, restart;
+    int progress_every = 10, checkpoint_every = 200;
+    bool flow = false;
 };
 
 RunConfig read_run_config(const std::string& path) {
     const ConfigSection root = ConfigSection::load(path);
-    root.allow_only({"case", "mesh", "output"});
+    root.allow_only({"case", "mesh", "output", "restart", "gas", "freestream", "numerics", "boundaries", "time",
+                     "motion", "forces", "structure"});
     RunConfig config;
     config.name = root.text("case", std::filesystem::path(path).stem().string());
     const ConfigSection mesh = root.section("mesh");
@@ -31,8 +36,17 @@ RunConfig read_run_config(const std::string& path) {
     config.mesh = mesh.file_path("file");
     if (mesh.has("partition_file")) config.partition_file = mesh.file_path("partition_file");
     const ConfigSection output = root.section("output");
-    output.allow_only({"directory"});
+    output.allow_only({"directory", "progress_every", "checkpoint_every"});
     config.output_directory = output.file_path("directory");
+    config.progress_every = int(output.integer("progress_every", 10));
+    config.checkpoint_every = int(output.integer("checkpoint_every", 200));
+    if (config.progress_every < 1) output.fail("progress_every", "must be at least 1");
+    if (root.has("restart")) {
+        const ConfigSection restart = root.section("restart");
+        restart.allow_only({"file"});
+        config.restart = restart.file_path("file");
+    }
+    config.flow = has_flow_sections(root);
     return config;
 }
 
@@ -60,6 +74,14 @@ int run(const std::string& config_path) {
                                       ? distribute_mesh(world, config.mesh, &report)
                                       : read_partition_file(world, config.partition_file);
     const Mesh& mesh = distributed.mesh;
+    if (config.flow) {
+        if (config.partition_file.empty())
+            log(world, "[%7.2f s] read %s (%lld cells), partitioned: edge cut %lld, imbalance %.3f\n", elapsed(),
+                config.mesh.c_str(), (long long)distributed.global_cell_count, report.edge_cut, report.load_imbalance);
+        return run_flow(world, distributed, ConfigSection::load(config_path),
+                        {config.name, config.output_directory, config.restart, config.progress_every,
+                         config.checkpoint_every});
+    }
     if (config.partition_file.empty())
         log(world, "[%7.2f s] read %s, partitioned: edge cut %lld, imbalance %.3f\n", elapsed(),
             config.mesh.c_str(), report.edge_cut, report.load_imbalance);

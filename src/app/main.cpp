@@ -1,5 +1,6 @@
 // spinflex: MPI-parallel CFD-based aeroelastic solver for flexible spinning missiles.
-// Exit codes: 0 success, 1 error in the input or the run, 2 bad command line.
+// Exit codes: 0 success, 1 error in the input or the run, 2 bad command line, 3 a steady
+// run that ended at its iteration limit without reaching its convergence target.
 #include "app/commands.hpp"
 #include "core/collective_error.hpp"
 #include "parallel/communicator.hpp"

@@ -100,7 +100,7 @@ void FlowSolver::compute_residual() {
     const Mesh& mesh = distributed_.mesh;
     const Index owned = mesh.owned_cell_count;
     residual_.assign(std::size_t(owned) * 5, 0.0);
-    const bool second = settings_.order == 2;
+    const bool second = second_order_;
     auto reconstruct = [&](Index c, const Vec3& x) {
         const double* q = &primitives_[std::size_t(c) * 5];
         if (!second) return to_primitive(q);
@@ -108,7 +108,8 @@ void FlowSolver::compute_residual() {
         const Vec3 d = x - mesh.cell_centroid[c];
         double r[5];
         for (int k = 0; k < 5; ++k) r[k] = q[k] + g[3 * k] * d.x + g[3 * k + 1] * d.y + g[3 * k + 2] * d.z;
-        if (r[0] <= 0.0 || r[4] <= 0.0) return to_primitive(q); // keep positivity: first order here
+        // Keep positivity (and finite values): first order at this face otherwise.
+        if (!(r[0] > 0.0) || !(r[4] > 0.0) || !std::isfinite(r[1] + r[2] + r[3])) return to_primitive(q);
         return to_primitive(r);
     };
     for (Index f = 0; f < mesh.interior_face_count; ++f) {
@@ -190,7 +191,9 @@ ResidualReport FlowSolver::iterate(double cfl) {
     exchange_state();
     compute_primitives();
     compute_boundary_ghosts();
-    if (settings_.order == 2) compute_gradients();
+    second_order_ = settings_.order == 2 && iterations_ >= settings_.first_order_iterations;
+    ++iterations_;
+    if (second_order_) compute_gradients();
     compute_residual();
     compute_spectral_radii();
     const ResidualReport report = measure();
@@ -242,9 +245,35 @@ ResidualReport FlowSolver::iterate(double cfl) {
         }
         for (int k = 0; k < 5; ++k) delta[std::size_t(i) * 5 + k] -= sum[k] / diagonal[i];
     }
-    for (std::size_t k = 0; k < delta.size(); ++k) state_[k] += delta[k];
+    apply_update(delta);
     check_state();
     return report;
+}
+
+// Adds the correction, halving it in a cell until density and pressure stay above half
+// their values: the start from a uniform flow expands almost to vacuum behind a blunt
+// base, where a full implicit step would overshoot to negative pressure. A converged
+// solution is not affected (the corrections are small there).
+void FlowSolver::apply_update(const std::vector<double>& delta) {
+    const Index owned = distributed_.mesh.owned_cell_count;
+    for (Index i = 0; i < owned; ++i) {
+        double* u = &state_[std::size_t(i) * 5];
+        const double* du = &delta[std::size_t(i) * 5];
+        const Primitive old = primitive(u, settings_.gas);
+        double factor = 1.0;
+        for (int attempt = 0;; ++attempt, factor *= 0.5) {
+            if (attempt == 12) {
+                factor = 0.0; // no acceptable step along this direction: keep the cell
+                break;
+            }
+            double trial[5];
+            for (int k = 0; k < 5; ++k) trial[k] = u[k] + factor * du[k];
+            const Primitive q = primitive(trial, settings_.gas);
+            if (q.density > 0.5 * old.density && q.pressure > 0.5 * old.pressure) break;
+        }
+        if (factor > 0.0)
+            for (int k = 0; k < 5; ++k) u[k] += factor * du[k];
+    }
 }
 
 ResidualReport FlowSolver::explicit_step(double cfl) {
@@ -252,7 +281,8 @@ ResidualReport FlowSolver::explicit_step(double cfl) {
     exchange_state();
     compute_primitives();
     compute_boundary_ghosts();
-    if (settings_.order == 2) compute_gradients();
+    second_order_ = settings_.order == 2;
+    if (second_order_) compute_gradients();
     compute_residual();
     compute_spectral_radii();
     const ResidualReport report = measure();

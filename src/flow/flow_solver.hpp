@@ -35,6 +35,9 @@ struct FlowSettings {
     // Boundary condition of each marker: (marker name or prefix, condition).
     std::vector<std::pair<std::string, BoundaryKind>> boundaries;
     double lusgs_relaxation = 1.0; // omega >= 1 of the LU-SGS diagonal
+    // Pseudo-iterations run first order before second order starts (a robust start from
+    // a uniform flow, e.g. behind the missile's blunt base).
+    int first_order_iterations = 0;
 };
 
 struct ResidualReport {
@@ -83,6 +86,9 @@ class FlowSolver {
     bool unsteady() const { return time_step_ > 0.0; }
     long long physical_step() const { return physical_step_; }
     void reset_residual_reference() { reference_residual_ = -1.0; }
+    // The residual that relative residuals are measured against (for restarts).
+    double residual_reference() const { return reference_residual_; }
+    void set_residual_reference(double value) { reference_residual_ = first_residual_ = value; }
 
     // Pressure force and moment on the markers matching `marker` about `reference`.
     ForceReport forces(const std::string& marker, const Vec3& reference) const;
@@ -112,6 +118,7 @@ class FlowSolver {
     BoundaryKind boundary_of(Index marker) const;
     double grid_speed(Index face) const;
     ResidualReport measure();
+    void apply_update(const std::vector<double>& delta);
 
     const Communicator& communicator_;
     DistributedMesh& distributed_;
@@ -123,7 +130,8 @@ class FlowSolver {
     GradientStencil stencil_;
     std::vector<double> state_, primitives_, gradients_, ghosts_, residual_, lsq_;
     std::vector<double> face_lambda_, frozen_limiter_;
-    bool limiter_frozen_ = false;
+    bool limiter_frozen_ = false, second_order_ = false;
+    long long iterations_ = 0;
     double reference_residual_ = -1.0, first_residual_ = -1.0;
 
     // ALE / dual time

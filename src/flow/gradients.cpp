@@ -62,7 +62,12 @@ std::vector<double> least_squares_matrices(const Mesh& mesh, const GradientStenc
             const Eigen::Vector3d e(d.x, d.y, d.z);
             M += e * e.transpose() / e.squaredNorm();
         });
-        const Eigen::Matrix3d Minv = M.inverse();
+        // A degenerate stencil (all neighbours in a plane) gets a zero gradient: first order there.
+        Eigen::Matrix3d Minv;
+        bool invertible = false;
+        double determinant = 0.0;
+        M.computeInverseAndDetWithCheck(Minv, determinant, invertible, 1e-12 * std::pow(M.trace() / 3.0, 3));
+        if (!invertible || !Minv.allFinite()) Minv.setZero();
         for (int k = 0; k < 9; ++k) inverse[std::size_t(c) * 9 + k] = Minv.data()[k];
     }
     return inverse;
@@ -126,7 +131,8 @@ void limit_gradients(const Mesh& mesh, const GradientStencil& stencil, Limiter l
                     const double den = d1 * d1 + 2.0 * d2 * d2 + d1 * d2 + epsilon2;
                     phi = num / (den * d2);
                 }
-                factor = std::min(factor, std::max(phi, 0.0));
+                if (std::isfinite(phi)) factor = std::min(factor, std::max(phi, 0.0));
+                else factor = 0.0;
             }
             for (int i = 0; i < 3; ++i) g[3 * k + i] *= factor;
             if (frozen) (*frozen)[std::size_t(c) * 5 + k] = factor;

@@ -24,6 +24,7 @@ void write_checkpoint(const Communicator& communicator, const DistributedMesh& d
                 field.values.first(std::size_t(mesh.owned_cell_count) * field.components));
         file.write_attribute("/", "step", info.step);
         file.write_attribute("/", "time", info.time);
+        file.write_attribute("/", "residual_reference", info.residual_reference);
         file.write_attribute("/", "global_cell_count", (long long)distributed.global_cell_count);
         file.flush();
     }
@@ -49,6 +50,7 @@ std::map<std::string, std::vector<double>> read_checkpoint(const Communicator& c
         throw Error(path + ": checkpoint of another mesh (cell count differs)");
     info.step = file.read_integer_attribute("/", "step");
     info.time = file.read_double_attribute("/", "time");
+    info.residual_reference = file.read_double_attribute("/", "residual_reference");
     std::vector<std::int64_t> rows(mesh.cell_count());
     for (Index c = 0; c < mesh.cell_count(); ++c)
         rows[c] = mesh.cell_global_ids.empty() ? c : mesh.cell_global_ids[c];

@@ -14,7 +14,8 @@ namespace spinflex {
 
 struct CheckpointInfo {
     long long step = 0;
-    double time = 0.0; // s
+    double time = 0.0;               // s
+    double residual_reference = 0.0; // what residuals are measured against (0: none)
 };
 
 void write_checkpoint(const Communicator& communicator, const DistributedMesh& mesh,

@@ -1,0 +1,36 @@
+# Steady flow about the rigid AGARD 445.6 wing at M = 0.901, alpha = 0 (the flutter
+# point of AGARD R-765: p from rho = 0.0995 kg/m^3 and T of the test), Euler, Roe.
+# The lift must vanish by symmetry of the section. Mesh: scripts/mesh.sh agard445 coarse
+case: agard445_steady_coarse
+mesh:
+  file: mesh/agard445_coarse.msh
+freestream:
+  mach: 0.901
+  pressure: 7704.0          # Pa: rho = 0.0995 kg/m^3 at T = 269.8 K (V = 296.7 m/s at M 0.901)
+  temperature: 269.8        # K
+  angle_of_attack_deg: 0.0
+numerics:
+  flux: roe
+  order: 2
+  limiter: venkatakrishnan
+  first_order_iterations: 100
+boundaries:
+  wall: slip_wall
+  symmetry: symmetry
+  farfield: farfield
+time:
+  mode: steady
+  cfl: 20
+  cfl_start: 2
+  cfl_ramp_iterations: 100
+  max_iterations: 1500
+  residual_drop_orders: 6
+forces:
+  marker: wall
+  reference_point: [0.0, 0.0, 0.0]
+  reference_area: 0.353149        # half-wing planform, m^2
+  reference_length: 0.5587        # root chord, m
+output:
+  directory: ../../results/agard445_steady_coarse
+  progress_every: 50
+  checkpoint_every: 500

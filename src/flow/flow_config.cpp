@@ -1,0 +1,146 @@
+#include "flow/flow_config.hpp"
+
+#include "core/constants.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace spinflex {
+
+double TimeSettings::cfl_at(int iteration) const {
+    if (iteration >= cfl_ramp_iterations || cfl_ramp_iterations <= 0) return cfl;
+    return cfl_start + (cfl - cfl_start) * double(iteration) / cfl_ramp_iterations;
+}
+
+bool has_flow_sections(const ConfigSection& root) { return root.has("freestream") || root.has("time"); }
+
+namespace {
+
+Vec3 vector_of(const ConfigSection& section, const std::string& key) {
+    const std::vector<double> v = section.numbers(key);
+    if (v.size() != 3) section.fail(key, "expected three numbers [x, y, z] in m");
+    return {v[0], v[1], v[2]};
+}
+
+void positive(const ConfigSection& section, const std::string& key, double value, const char* unit) {
+    if (!(value > 0.0) || !std::isfinite(value)) section.fail(key, std::string("must be positive (") + unit + ")");
+}
+
+} // namespace
+
+FlowCase read_flow_case(const ConfigSection& root) {
+    FlowCase result;
+    FlowSettings& flow = result.flow;
+    if (root.has("gas")) {
+        const ConfigSection gas = root.section("gas");
+        gas.allow_only({"gamma", "gas_constant"});
+        flow.gas.gamma = gas.number("gamma", flow.gas.gamma);
+        flow.gas.gas_constant_J_per_kgK = gas.number("gas_constant", flow.gas.gas_constant_J_per_kgK);
+        if (!(flow.gas.gamma > 1.0)) gas.fail("gamma", "must exceed 1");
+        positive(gas, "gas_constant", flow.gas.gas_constant_J_per_kgK, "J/(kg K)");
+    }
+    const ConfigSection free = root.section("freestream");
+    free.allow_only({"mach", "pressure", "temperature", "angle_of_attack_deg", "sideslip_deg"});
+    result.mach = free.number("mach");
+    const double pressure = free.number("pressure");
+    result.temperature_K = free.number("temperature");
+    if (!(result.mach >= 0.0)) free.fail("mach", "must not be negative");
+    positive(free, "pressure", pressure, "Pa");
+    positive(free, "temperature", result.temperature_K, "K");
+    const double alpha = free.number("angle_of_attack_deg", 0.0) * constants::pi / 180.0;
+    const double beta = free.number("sideslip_deg", 0.0) * constants::pi / 180.0;
+    const double density = pressure / (flow.gas.gas_constant_J_per_kgK * result.temperature_K);
+    const double speed = result.mach * std::sqrt(flow.gas.gamma * pressure / density);
+    // Body axes: x from nose to base (the stream flows along +x), z up. A positive angle
+    // of attack is a stream coming from below: velocity V (cos a cos b, -sin b, sin a cos b).
+    flow.freestream = {density,
+                       {speed * std::cos(alpha) * std::cos(beta), -speed * std::sin(beta),
+                        speed * std::sin(alpha) * std::cos(beta)},
+                       pressure};
+
+    if (root.has("numerics")) {
+        const ConfigSection numerics = root.section("numerics");
+        numerics.allow_only({"flux", "order", "limiter", "venkatakrishnan_k", "freeze_limiter_after_orders",
+                             "lusgs_relaxation", "first_order_iterations"});
+        flow.flux = numerics.text("flux", flow.flux);
+        try {
+            numerical_flux(flow.flux);
+            flow.limiter = limiter_from_name(numerics.text("limiter", "venkatakrishnan"));
+        } catch (const Error& error) {
+            numerics.fail(numerics.has("flux") ? "flux" : "limiter", error.what());
+        }
+        flow.order = int(numerics.integer("order", 2));
+        if (flow.order != 1 && flow.order != 2) numerics.fail("order", "must be 1 or 2");
+        flow.venkatakrishnan_k = numerics.number("venkatakrishnan_k", flow.venkatakrishnan_k);
+        positive(numerics, "venkatakrishnan_k", flow.venkatakrishnan_k, "dimensionless");
+        flow.freeze_limiter_after_orders = numerics.number("freeze_limiter_after_orders", 0.0);
+        flow.lusgs_relaxation = numerics.number("lusgs_relaxation", 1.0);
+        flow.first_order_iterations = int(numerics.integer("first_order_iterations", 0));
+        if (flow.first_order_iterations < 0) numerics.fail("first_order_iterations", "must not be negative");
+        if (flow.lusgs_relaxation < 1.0) numerics.fail("lusgs_relaxation", "must be at least 1");
+    }
+
+    const ConfigSection boundaries = root.section("boundaries");
+    for (const auto& entry : boundaries.node()) {
+        const std::string marker = entry.first.as<std::string>();
+        BoundaryKind kind;
+        try {
+            kind = boundary_kind_from_name(entry.second.as<std::string>());
+        } catch (const Error& error) {
+            boundaries.fail(marker, error.what());
+        }
+        if (kind == BoundaryKind::supersonic_inflow && result.mach <= 1.0)
+            boundaries.fail(marker, "supersonic_inflow needs a free-stream Mach number above 1");
+        flow.boundaries.emplace_back(marker, kind);
+    }
+
+    const ConfigSection time = root.section("time");
+    time.allow_only({"mode", "cfl", "cfl_start", "cfl_ramp_iterations", "max_iterations", "residual_drop_orders",
+                     "time_step", "steps", "max_subiterations", "subiteration_drop_orders"});
+    TimeSettings& t = result.time;
+    const std::string mode = time.text("mode");
+    if (mode != "steady" && mode != "unsteady") time.fail("mode", "must be steady or unsteady");
+    t.unsteady = mode == "unsteady";
+    t.cfl = time.number("cfl", t.cfl);
+    t.cfl_start = time.number("cfl_start", std::min(1.0, t.cfl));
+    t.cfl_ramp_iterations = int(time.integer("cfl_ramp_iterations", t.cfl_ramp_iterations));
+    positive(time, "cfl", t.cfl, "dimensionless");
+    positive(time, "cfl_start", t.cfl_start, "dimensionless");
+    t.max_iterations = int(time.integer("max_iterations", t.max_iterations));
+    t.residual_drop_orders = time.number("residual_drop_orders", t.residual_drop_orders);
+    if (t.unsteady) {
+        t.time_step_s = time.number("time_step");
+        positive(time, "time_step", t.time_step_s, "s");
+        t.steps = int(time.integer("steps"));
+        if (t.steps < 1) time.fail("steps", "must be at least 1");
+        t.max_subiterations = int(time.integer("max_subiterations", t.max_subiterations));
+        if (t.max_subiterations < 1) time.fail("max_subiterations", "must be at least 1");
+        t.subiteration_drop_orders = time.number("subiteration_drop_orders", t.subiteration_drop_orders);
+    } else if (t.max_iterations < 1) {
+        time.fail("max_iterations", "must be at least 1");
+    }
+
+    if (root.has("motion")) {
+        const ConfigSection motion = root.section("motion");
+        motion.allow_only({"type", "spin_rate", "centre_of_mass"});
+        result.motion.type = motion.text("type");
+        if (result.motion.type != "none" && result.motion.type != "spin")
+            motion.fail("type", "must be none or spin (prescribed motions)");
+        result.motion.spin_rate_rad_per_s = motion.number("spin_rate", 0.0);
+        if (motion.has("centre_of_mass")) result.motion.centre_of_mass_m = vector_of(motion, "centre_of_mass");
+        if (result.motion.type != "none" && !t.unsteady) motion.fail("type", "a moving mesh needs time.mode: unsteady");
+    }
+    if (root.has("forces")) {
+        const ConfigSection forces = root.section("forces");
+        forces.allow_only({"marker", "reference_point", "reference_area", "reference_length"});
+        result.forces.marker = forces.text("marker", "wall");
+        if (forces.has("reference_point")) result.forces.reference_point_m = vector_of(forces, "reference_point");
+        result.forces.reference_area_m2 = forces.number("reference_area", 1.0);
+        result.forces.reference_length_m = forces.number("reference_length", 1.0);
+        positive(forces, "reference_area", result.forces.reference_area_m2, "m^2");
+        positive(forces, "reference_length", result.forces.reference_length_m, "m");
+    }
+    return result;
+}
+
+} // namespace spinflex

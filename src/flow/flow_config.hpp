@@ -1,0 +1,59 @@
+// The flow sections of a case file, read strictly (unknown keys and impossible values
+// are errors naming the key and the line):
+//   gas:        {gamma, gas_constant}                                  (optional)
+//   freestream: {mach, pressure, temperature, angle_of_attack_deg, sideslip_deg}
+//   numerics:   {flux, order, limiter, venkatakrishnan_k, freeze_limiter_after_orders,
+//                lusgs_relaxation}
+//   boundaries: {MARKER: slip_wall | symmetry | farfield | supersonic_inflow | supersonic_outflow}
+//   time:       {mode: steady | unsteady, cfl, cfl_start, cfl_ramp_iterations,
+//                max_iterations, residual_drop_orders,                      (steady)
+//                time_step, steps, max_subiterations, subiteration_drop_orders} (unsteady)
+//   motion:     {type: none | spin, spin_rate, centre_of_mass}               (prescribed)
+//   forces:     {marker, reference_point, reference_area, reference_length}
+// Angles are given in degrees in the file and converted to radians here.
+#pragma once
+
+#include "core/yaml_config.hpp"
+#include "flow/flow_solver.hpp"
+
+#include <string>
+
+namespace spinflex {
+
+struct TimeSettings {
+    bool unsteady = false;
+    double cfl = 10.0, cfl_start = 1.0;
+    int cfl_ramp_iterations = 100;
+    int max_iterations = 2000;
+    double residual_drop_orders = 6.0;
+    double time_step_s = 0.0;
+    int steps = 0;
+    int max_subiterations = 20;
+    double subiteration_drop_orders = 3.0;
+    double cfl_at(int iteration) const; // ramp from cfl_start to cfl
+};
+
+struct MotionSettingsConfig {
+    std::string type = "none";
+    double spin_rate_rad_per_s = 0.0;
+    Vec3 centre_of_mass_m;
+};
+
+struct ForceSettings {
+    std::string marker = "wall";
+    Vec3 reference_point_m;
+    double reference_area_m2 = 1.0, reference_length_m = 1.0;
+};
+
+struct FlowCase {
+    FlowSettings flow;
+    TimeSettings time;
+    MotionSettingsConfig motion;
+    ForceSettings forces;
+    double mach = 0.0, temperature_K = 0.0;
+};
+
+bool has_flow_sections(const ConfigSection& root);
+FlowCase read_flow_case(const ConfigSection& root);
+
+} // namespace spinflex
