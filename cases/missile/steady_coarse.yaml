@@ -10,8 +10,9 @@ freestream:
   temperature: 236.15      # K
   angle_of_attack_deg: 2.07
 numerics:
-  flux: rusanov             # AUSM+ and Roe diverge in the base wake (see issue notes)
-  order: 1                  # second order diverges in the base wake (see issue notes)
+  flux: ausm_plus
+  order: 2
+  first_order_iterations: 200   # a robust start behind the blunt base
   limiter: venkatakrishnan
   venkatakrishnan_k: 5.0
 boundaries:

@@ -235,6 +235,7 @@ ResidualReport FlowSolver::iterate(double cfl) {
         }
         for (int k = 0; k < 5; ++k)
             delta[std::size_t(i) * 5 + k] = (-residual_[std::size_t(i) * 5 + k] - sum[k]) / diagonal[i];
+        limit_correction(&state_[std::size_t(i) * 5], &delta[std::size_t(i) * 5]);
     }
     for (Index i = owned - 1; i >= 0; --i) { // backward sweep (upper neighbours, owned only)
         double sum[5] = {};
@@ -244,36 +245,36 @@ ResidualReport FlowSolver::iterate(double cfl) {
             if (j > i && j < owned) add_neighbour(i, f, sum);
         }
         for (int k = 0; k < 5; ++k) delta[std::size_t(i) * 5 + k] -= sum[k] / diagonal[i];
+        limit_correction(&state_[std::size_t(i) * 5], &delta[std::size_t(i) * 5]);
     }
-    apply_update(delta);
+    for (std::size_t k = 0; k < delta.size(); ++k) state_[k] += delta[k];
     check_state();
     return report;
 }
 
-// Adds the correction, halving it in a cell until density and pressure stay above half
-// their values: the start from a uniform flow expands almost to vacuum behind a blunt
-// base, where a full implicit step would overshoot to negative pressure. A converged
-// solution is not affected (the corrections are small there).
-void FlowSolver::apply_update(const std::vector<double>& delta) {
-    const Index owned = distributed_.mesh.owned_cell_count;
-    for (Index i = 0; i < owned; ++i) {
-        double* u = &state_[std::size_t(i) * 5];
-        const double* du = &delta[std::size_t(i) * 5];
-        const Primitive old = primitive(u, settings_.gas);
-        double factor = 1.0;
-        for (int attempt = 0;; ++attempt, factor *= 0.5) {
-            if (attempt == 12) {
-                factor = 0.0; // no acceptable step along this direction: keep the cell
-                break;
-            }
-            double trial[5];
-            for (int k = 0; k < 5; ++k) trial[k] = u[k] + factor * du[k];
-            const Primitive q = primitive(trial, settings_.gas);
-            if (q.density > 0.5 * old.density && q.pressure > 0.5 * old.pressure) break;
+// Scales a cell's correction so that density and pressure change by at most a factor 2
+// either way. Needed twice: the start from a uniform flow expands almost to vacuum
+// behind the missile's blunt base, where a full step would overshoot to negative
+// pressure; and inside the sweeps a large correction of one cell, passed through the
+// flux differences of its neighbours, would grow from cell to cell. Near convergence
+// the corrections are small and the limit does nothing.
+void FlowSolver::limit_correction(const double* u, double* du) const {
+    const Primitive old = primitive(u, settings_.gas);
+    double factor = 1.0;
+    for (int attempt = 0;; ++attempt, factor *= 0.5) {
+        if (attempt == 20 || !std::isfinite(du[0] + du[1] + du[2] + du[3] + du[4])) {
+            factor = 0.0;
+            break;
         }
-        if (factor > 0.0)
-            for (int k = 0; k < 5; ++k) u[k] += factor * du[k];
+        double trial[5];
+        for (int k = 0; k < 5; ++k) trial[k] = u[k] + factor * du[k];
+        const Primitive q = primitive(trial, settings_.gas);
+        if (q.density > 0.5 * old.density && q.density < 2.0 * old.density && q.pressure > 0.5 * old.pressure &&
+            q.pressure < 2.0 * old.pressure)
+            break;
     }
+    if (factor == 1.0) return;
+    for (int k = 0; k < 5; ++k) du[k] *= factor;
 }
 
 ResidualReport FlowSolver::explicit_step(double cfl) {

@@ -118,7 +118,7 @@ class FlowSolver {
     BoundaryKind boundary_of(Index marker) const;
     double grid_speed(Index face) const;
     ResidualReport measure();
-    void apply_update(const std::vector<double>& delta);
+    void limit_correction(const double* state, double* correction) const;
 
     const Communicator& communicator_;
     DistributedMesh& distributed_;
