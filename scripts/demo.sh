@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The main job on the small default case: installs what is missing, builds (Release),
-# generates the coarse missile mesh, and runs `spinflex run` on 2 MPI ranks (mesh check,
-# METIS partition, halo exchange, HDF5 + XDMF output of partition id and cell volume),
-# then prints the missile's structural frequencies without and with spin and writes the
-# frequency-versus-spin-rate sweep and its figure.
-# Results: results/missile_coarse/ (open missile_coarse.xdmf in ParaView).
+# generates the coarse missile mesh, checks it on 2 MPI ranks (METIS partition, halo
+# exchange, HDF5 + XDMF output), runs the steady flow about the missile on 2 ranks
+# (M = 2.5, 8 km, alpha = 2.07 deg, AUSM+), prints the missile's structural frequencies
+# without and with spin and writes the frequency-versus-spin-rate sweep and its figure.
+# Results: results/missile_coarse/ and results/missile_steady_coarse/ (.xdmf for ParaView).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then
@@ -20,6 +20,10 @@ fi
 "$build/spinflex" info "$mesh"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 mpirun --oversubscribe --allow-run-as-root -np 2 "$build/spinflex" run "$here/cases/missile/coarse.yaml"
+# Exit code 3 (iteration limit before the 6 orders) still leaves converged forces.
+status=0
+mpirun --oversubscribe --allow-run-as-root -np 2 "$build/spinflex" run "$here/cases/missile/steady_coarse.yaml" || status=$?
+[ "$status" -eq 0 ] || [ "$status" -eq 3 ] || exit "$status"
 results="$here/results/missile_coarse"
 "$build/spinflex" modes "$here/cases/missile/structure.yaml" --spin-sweep 0:100:1 -o "$results/modes.h5"
 /usr/bin/python3 "$here/scripts/plot_modes.py" "$results/modes.h5" -o "$results/frequency_vs_spin.png"

@@ -14,6 +14,7 @@ numerics:
   order: 2
   limiter: venkatakrishnan
   first_order_iterations: 100
+  freeze_limiter_after_orders: 1.5
 boundaries:
   wall: slip_wall
   symmetry: symmetry

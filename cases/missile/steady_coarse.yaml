@@ -13,6 +13,7 @@ numerics:
   flux: ausm_plus
   order: 2
   first_order_iterations: 200   # a robust start behind the blunt base
+  freeze_limiter_after_orders: 2.5   # the limiter chatters below that; frozen, it converges
   limiter: venkatakrishnan
   venkatakrishnan_k: 5.0
 boundaries:

@@ -262,7 +262,7 @@ void FlowSolver::limit_correction(const double* u, double* du) const {
     const Primitive old = primitive(u, settings_.gas);
     double factor = 1.0;
     for (int attempt = 0;; ++attempt, factor *= 0.5) {
-        if (attempt == 20 || !std::isfinite(du[0] + du[1] + du[2] + du[3] + du[4])) {
+        if (attempt == 60 || !std::isfinite(du[0] + du[1] + du[2] + du[3] + du[4])) {
             factor = 0.0;
             break;
         }
