@@ -27,15 +27,19 @@ int main(int argc, char** argv) {
     MpiSession mpi(argc, argv);
     const Communicator world = Communicator::world();
     if (argc < 2 || std::strcmp(argv[1], "--help") == 0) {
-        if (world.is_root()) std::printf("usage: bench_flow MESH [--flux NAME] [--order 1|2] [--iterations K]\n");
+        if (world.is_root())
+            std::printf("usage: bench_flow MESH [--flux NAME] [--order 1|2] [--iterations K]\n");
         return argc < 2 ? 2 : 0;
     }
     std::string flux = "roe";
     int order = 2, iterations = 20;
     for (int i = 2; i + 1 < argc; ++i) {
-        if (std::strcmp(argv[i], "--flux") == 0) flux = argv[++i];
-        else if (std::strcmp(argv[i], "--order") == 0) order = std::stoi(argv[++i]);
-        else if (std::strcmp(argv[i], "--iterations") == 0) iterations = std::stoi(argv[++i]);
+        if (std::strcmp(argv[i], "--flux") == 0)
+            flux = argv[++i];
+        else if (std::strcmp(argv[i], "--order") == 0)
+            order = std::stoi(argv[++i]);
+        else if (std::strcmp(argv[i], "--iterations") == 0)
+            iterations = std::stoi(argv[++i]);
     }
     try {
         DistributedMesh mesh = distribute_mesh(world, argv[1]);
@@ -47,22 +51,27 @@ int main(int argc, char** argv) {
         settings.freestream = {rho, {V * std::cos(alpha), 0.0, V * std::sin(alpha)}, p};
         settings.flux = flux;
         settings.order = order;
-        settings.boundaries = {{"wall", BoundaryKind::slip_wall}, {"farfield", BoundaryKind::farfield},
+        settings.boundaries = {{"wall", BoundaryKind::slip_wall},
+                               {"farfield", BoundaryKind::farfield},
                                {"symmetry", BoundaryKind::symmetry}};
         FlowSolver solver(world, mesh, settings);
         solver.iterate(1.0); // warm-up (allocations)
         const double after = world.max(rss_mb());
         world.barrier();
         const auto start = std::chrono::steady_clock::now();
-        for (int k = 0; k < iterations; ++k) solver.iterate(1.0);
+        for (int k = 0; k < iterations; ++k)
+            solver.iterate(1.0);
         world.barrier();
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double cells = double(mesh.global_cell_count);
         if (world.is_root())
-            std::printf("%s order %d on %d rank(s), %.0f cells: %.4f s per iteration, %.3e cell-iterations/s per core; "
+            std::printf("%s order %d on %d rank(s), %.0f cells: %.4f s per iteration, %.3e "
+                        "cell-iterations/s per core; "
                         "solver memory %.0f bytes/cell (peak RSS growth of the largest rank)\n",
                         flux.c_str(), order, world.size(), cells, seconds / iterations,
-                        cells * iterations / seconds / world.size(), (after - before) * 1048576.0 / (cells / world.size()));
+                        cells * iterations / seconds / world.size(),
+                        (after - before) * 1048576.0 / (cells / world.size()));
     } catch (const std::exception& error) {
         abort_job(error.what());
     }

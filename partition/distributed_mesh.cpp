@@ -28,7 +28,8 @@ std::vector<PartData> split_mesh(const Mesh& mesh, const std::vector<int>& cell_
     // stencil of the least-squares gradients; it contains the face neighbours).
     for (Index c = 0; c < mesh.cell_count(); ++c)
         for (Index node : mesh.nodes_of_cell(c))
-            for (Index k = mesh.node_cell_offsets[node]; k < mesh.node_cell_offsets[node + 1]; ++k) {
+            for (Index k = mesh.node_cell_offsets[node]; k < mesh.node_cell_offsets[node + 1];
+                 ++k) {
                 const Index other = mesh.node_cells[k];
                 if (cell_part[other] != cell_part[c]) ghosts[cell_part[c]].push_back(other);
             }

@@ -9,44 +9,47 @@
 namespace spinflex::test {
 
 // Box [0, lx] x [0, ly] x [0, lz] with nx x ny x nz hexahedra; markers xmin, xmax, sides.
-inline void write_box_su2(const std::string& path, int nx, int ny, int nz, double lx, double ly, double lz) {
+inline void write_box_su2(const std::string& path, int nx, int ny, int nz, double lx, double ly,
+                          double lz) {
     std::ofstream out(path);
     auto node = [&](int i, int j, int k) { return (k * (ny + 1) + j) * (nx + 1) + i; };
     out << "NDIME= 3\nNELEM= " << nx * ny * nz << "\n";
     for (int k = 0; k < nz; ++k)
         for (int j = 0; j < ny; ++j)
             for (int i = 0; i < nx; ++i)
-                out << "12 " << node(i, j, k) << ' ' << node(i + 1, j, k) << ' ' << node(i + 1, j + 1, k) << ' '
-                    << node(i, j + 1, k) << ' ' << node(i, j, k + 1) << ' ' << node(i + 1, j, k + 1) << ' '
-                    << node(i + 1, j + 1, k + 1) << ' ' << node(i, j + 1, k + 1) << "\n";
+                out << "12 " << node(i, j, k) << ' ' << node(i + 1, j, k) << ' '
+                    << node(i + 1, j + 1, k) << ' ' << node(i, j + 1, k) << ' ' << node(i, j, k + 1)
+                    << ' ' << node(i + 1, j, k + 1) << ' ' << node(i + 1, j + 1, k + 1) << ' '
+                    << node(i, j + 1, k + 1) << "\n";
     out.precision(17);
     out << "NPOIN= " << (nx + 1) * (ny + 1) * (nz + 1) << "\n";
     for (int k = 0; k <= nz; ++k)
         for (int j = 0; j <= ny; ++j)
-            for (int i = 0; i <= nx; ++i) out << lx * i / nx << ' ' << ly * j / ny << ' ' << lz * k / nz << "\n";
+            for (int i = 0; i <= nx; ++i)
+                out << lx * i / nx << ' ' << ly * j / ny << ' ' << lz * k / nz << "\n";
     out << "NMARK= 3\nMARKER_TAG= xmin\nMARKER_ELEMS= " << ny * nz << "\n";
     for (int k = 0; k < nz; ++k)
         for (int j = 0; j < ny; ++j)
-            out << "9 " << node(0, j, k) << ' ' << node(0, j + 1, k) << ' ' << node(0, j + 1, k + 1) << ' '
-                << node(0, j, k + 1) << "\n";
+            out << "9 " << node(0, j, k) << ' ' << node(0, j + 1, k) << ' ' << node(0, j + 1, k + 1)
+                << ' ' << node(0, j, k + 1) << "\n";
     out << "MARKER_TAG= xmax\nMARKER_ELEMS= " << ny * nz << "\n";
     for (int k = 0; k < nz; ++k)
         for (int j = 0; j < ny; ++j)
-            out << "9 " << node(nx, j, k) << ' ' << node(nx, j + 1, k) << ' ' << node(nx, j + 1, k + 1) << ' '
-                << node(nx, j, k + 1) << "\n";
+            out << "9 " << node(nx, j, k) << ' ' << node(nx, j + 1, k) << ' '
+                << node(nx, j + 1, k + 1) << ' ' << node(nx, j, k + 1) << "\n";
     out << "MARKER_TAG= sides\nMARKER_ELEMS= " << 2 * nx * (ny + nz) << "\n";
     for (int i = 0; i < nx; ++i) {
         for (int k = 0; k < nz; ++k) {
-            out << "9 " << node(i, 0, k) << ' ' << node(i + 1, 0, k) << ' ' << node(i + 1, 0, k + 1) << ' '
-                << node(i, 0, k + 1) << "\n";
-            out << "9 " << node(i, ny, k) << ' ' << node(i + 1, ny, k) << ' ' << node(i + 1, ny, k + 1) << ' '
-                << node(i, ny, k + 1) << "\n";
+            out << "9 " << node(i, 0, k) << ' ' << node(i + 1, 0, k) << ' ' << node(i + 1, 0, k + 1)
+                << ' ' << node(i, 0, k + 1) << "\n";
+            out << "9 " << node(i, ny, k) << ' ' << node(i + 1, ny, k) << ' '
+                << node(i + 1, ny, k + 1) << ' ' << node(i, ny, k + 1) << "\n";
         }
         for (int j = 0; j < ny; ++j) {
-            out << "9 " << node(i, j, 0) << ' ' << node(i + 1, j, 0) << ' ' << node(i + 1, j + 1, 0) << ' '
-                << node(i, j + 1, 0) << "\n";
-            out << "9 " << node(i, j, nz) << ' ' << node(i + 1, j, nz) << ' ' << node(i + 1, j + 1, nz) << ' '
-                << node(i, j + 1, nz) << "\n";
+            out << "9 " << node(i, j, 0) << ' ' << node(i + 1, j, 0) << ' ' << node(i + 1, j + 1, 0)
+                << ' ' << node(i, j + 1, 0) << "\n";
+            out << "9 " << node(i, j, nz) << ' ' << node(i + 1, j, nz) << ' '
+                << node(i + 1, j + 1, nz) << ' ' << node(i, j + 1, nz) << "\n";
         }
     }
 }
@@ -58,7 +61,8 @@ struct RiemannState {
 // Exact solution of the 1-D Riemann problem at x / t = s (ideal gas gamma).
 class ExactRiemann {
   public:
-    ExactRiemann(RiemannState left, RiemannState right, double gamma) : l_(left), r_(right), g_(gamma) {
+    ExactRiemann(RiemannState left, RiemannState right, double gamma)
+        : l_(left), r_(right), g_(gamma) {
         cl_ = std::sqrt(g_ * l_.pressure / l_.density);
         cr_ = std::sqrt(g_ * r_.pressure / r_.density);
         double p = 0.5 * (l_.pressure + r_.pressure);
@@ -84,14 +88,17 @@ class ExactRiemann {
             const double c = cl_;
             if (p_star_ > q.pressure) { // shock
                 const double ratio = p_star_ / q.pressure;
-                const double speed = q.velocity - c * std::sqrt((g + 1) / (2 * g) * ratio + (g - 1) / (2 * g));
+                const double speed =
+                    q.velocity - c * std::sqrt((g + 1) / (2 * g) * ratio + (g - 1) / (2 * g));
                 if (s < speed) return q;
-                const double rho = q.density * (ratio + (g - 1) / (g + 1)) / ((g - 1) / (g + 1) * ratio + 1);
+                const double rho =
+                    q.density * (ratio + (g - 1) / (g + 1)) / ((g - 1) / (g + 1) * ratio + 1);
                 return {rho, u_star_, p_star_};
             }
             const double c_star = c * std::pow(p_star_ / q.pressure, (g - 1) / (2 * g));
             if (s < q.velocity - c) return q;
-            if (s > u_star_ - c_star) return {q.density * std::pow(p_star_ / q.pressure, 1 / g), u_star_, p_star_};
+            if (s > u_star_ - c_star)
+                return {q.density * std::pow(p_star_ / q.pressure, 1 / g), u_star_, p_star_};
             const double u = 2 / (g + 1) * (c + (g - 1) / 2 * q.velocity + s);
             const double cf = 2 / (g + 1) * (c + (g - 1) / 2 * (q.velocity - s));
             const double rho = q.density * std::pow(cf / c, 2 / (g - 1));
@@ -101,14 +108,17 @@ class ExactRiemann {
         const double c = cr_;
         if (p_star_ > q.pressure) {
             const double ratio = p_star_ / q.pressure;
-            const double speed = q.velocity + c * std::sqrt((g + 1) / (2 * g) * ratio + (g - 1) / (2 * g));
+            const double speed =
+                q.velocity + c * std::sqrt((g + 1) / (2 * g) * ratio + (g - 1) / (2 * g));
             if (s > speed) return q;
-            const double rho = q.density * (ratio + (g - 1) / (g + 1)) / ((g - 1) / (g + 1) * ratio + 1);
+            const double rho =
+                q.density * (ratio + (g - 1) / (g + 1)) / ((g - 1) / (g + 1) * ratio + 1);
             return {rho, u_star_, p_star_};
         }
         const double c_star = c * std::pow(p_star_ / q.pressure, (g - 1) / (2 * g));
         if (s > q.velocity + c) return q;
-        if (s < u_star_ + c_star) return {q.density * std::pow(p_star_ / q.pressure, 1 / g), u_star_, p_star_};
+        if (s < u_star_ + c_star)
+            return {q.density * std::pow(p_star_ / q.pressure, 1 / g), u_star_, p_star_};
         const double u = 2 / (g + 1) * (-c + (g - 1) / 2 * q.velocity + s);
         const double cf = 2 / (g + 1) * (c - (g - 1) / 2 * (q.velocity - s));
         const double rho = q.density * std::pow(cf / c, 2 / (g - 1));

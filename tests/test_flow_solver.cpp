@@ -27,28 +27,34 @@ Primitive freestream_of(double mach, double pressure, double temperature, double
     const double density = pressure / (gas.gas_constant_J_per_kgK * temperature);
     const double speed = mach * std::sqrt(gas.gamma * pressure / density);
     return {density,
-            {speed * std::cos(alpha) * std::cos(beta), -speed * std::sin(beta), speed * std::sin(alpha) * std::cos(beta)},
+            {speed * std::cos(alpha) * std::cos(beta), -speed * std::sin(beta),
+             speed * std::sin(alpha) * std::cos(beta)},
             pressure};
 }
 
 // Values of the owned cells in global order, from every rank (on rank 0).
-std::vector<double> gather_global(const DistributedMesh& distributed, const std::vector<double>& values, int components) {
+std::vector<double> gather_global(const DistributedMesh& distributed,
+                                  const std::vector<double>& values, int components) {
     const Mesh& mesh = distributed.mesh;
     std::vector<double> mine;
     for (Index c = 0; c < mesh.owned_cell_count; ++c) {
         mine.push_back(double(mesh.cell_global_ids[c]));
-        for (int k = 0; k < components; ++k) mine.push_back(values[std::size_t(c) * components + k]);
+        for (int k = 0; k < components; ++k)
+            mine.push_back(values[std::size_t(c) * components + k]);
     }
     const auto all = world().all_gather(mine);
     std::vector<double> result(std::size_t(distributed.global_cell_count) * components);
     for (std::size_t p = 0; p < all.size(); p += components + 1)
-        for (int k = 0; k < components; ++k) result[std::size_t(all[p]) * components + k] = all[p + 1 + k];
+        for (int k = 0; k < components; ++k)
+            result[std::size_t(all[p]) * components + k] = all[p + 1 + k];
     return result;
 }
 
 // Writes this run's values (rank 0) and, on 2 ranks, returns the 1-rank run's ones.
-std::vector<double> compare_with_serial(const std::string& name, const std::vector<double>& global) {
-    const std::string path = output_dir() + "/" + name + "_" + std::to_string(world().size()) + ".h5";
+std::vector<double> compare_with_serial(const std::string& name,
+                                        const std::vector<double>& global) {
+    const std::string path =
+        output_dir() + "/" + name + "_" + std::to_string(world().size()) + ".h5";
     if (world().is_root()) Hdf5File(path, Hdf5Mode::create).write<double>("/values", global);
     if (world().size() == 1 || !world().is_root()) return {};
     const std::string serial = output_dir() + "/" + name + "_1.h5";
@@ -61,14 +67,17 @@ std::vector<double> compare_with_serial(const std::string& name, const std::vect
 
 double l1_relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
     double difference = 0.0, size = 0.0;
-    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) difference += std::abs(a[i] - b[i]), size += std::abs(b[i]);
+    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+        difference += std::abs(a[i] - b[i]), size += std::abs(b[i]);
     return difference / size;
 }
 
 double max_relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
     double worst = 0.0, scale = 0.0;
-    for (double v : b) scale = std::max(scale, std::abs(v));
-    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
+    for (double v : b)
+        scale = std::max(scale, std::abs(v));
+    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+        worst = std::max(worst, std::abs(a[i] - b[i]));
     return worst / scale;
 }
 
@@ -93,23 +102,31 @@ TEST(FlowSolver, FreestreamIsPreservedOnARotatingDeformingMesh) {
             const Eigen::Matrix3d R = body_to_inertial({0.8 * t, 0.5 * t, -0.3 * t});
             for (Index n = 0; n < mesh.node_count(); ++n) {
                 const Vec3& x = initial[n];
-                const double bump = 0.04 * std::sin(2 * constants::pi * t) * std::sin(constants::pi * x.x) *
-                                    std::sin(constants::pi * x.y) * std::sin(constants::pi * x.z);
-                const Eigen::Vector3d moved = R * Eigen::Vector3d(x.x - 0.5 + bump, x.y - 0.5 - 0.5 * bump, x.z - 0.5);
+                const double bump = 0.04 * std::sin(2 * constants::pi * t) *
+                                    std::sin(constants::pi * x.x) * std::sin(constants::pi * x.y) *
+                                    std::sin(constants::pi * x.z);
+                const Eigen::Vector3d moved =
+                    R * Eigen::Vector3d(x.x - 0.5 + bump, x.y - 0.5 - 0.5 * bump, x.z - 0.5);
                 mesh.nodes[n] = {moved.x() + 0.5, moved.y() + 0.5, moved.z() + 0.5 + 0.1 * t};
             }
             solver.begin_physical_step(dt);
-            for (int sub = 0; sub < 4; ++sub) solver.iterate(20.0);
+            for (int sub = 0; sub < 4; ++sub)
+                solver.iterate(20.0);
             solver.end_physical_step();
         }
         double worst = 0.0;
-        const double scales[5] = {reference[0], std::abs(reference[0]) * 300, std::abs(reference[0]) * 300,
-                                  std::abs(reference[0]) * 300, reference[4]};
+        const double scales[5] = {reference[0], std::abs(reference[0]) * 300,
+                                  std::abs(reference[0]) * 300, std::abs(reference[0]) * 300,
+                                  reference[4]};
         for (Index c = 0; c < mesh.owned_cell_count; ++c)
             for (int k = 0; k < 5; ++k)
-                worst = std::max(worst, std::abs(solver.state()[std::size_t(c) * 5 + k] - reference[k]) / scales[k]);
+                worst = std::max(worst,
+                                 std::abs(solver.state()[std::size_t(c) * 5 + k] - reference[k]) /
+                                     scales[k]);
         worst = world().max(worst);
-        if (world().is_root()) std::printf("[ info ] %s: freestream after 50 BDF2 steps: max relative change %.2e\n", flux, worst);
+        if (world().is_root())
+            std::printf("[ info ] %s: freestream after 50 BDF2 steps: max relative change %.2e\n",
+                        flux, worst);
         EXPECT_LT(worst, 1e-12) << flux;
         mesh.nodes = initial;
         compute_geometry(mesh);
@@ -137,20 +154,22 @@ TEST(FlowSolver, SupersonicWedgeMatchesTheExactObliqueShock) {
         if (report.relative < 1e-8) break;
     }
     if (world().is_root())
-        std::printf("[ info ] wedge: residual fell %.1f orders in %d LU-SGS iterations\n", -std::log10(report.relative),
-                    iterations);
+        std::printf("[ info ] wedge: residual fell %.1f orders in %d LU-SGS iterations\n",
+                    -std::log10(report.relative), iterations);
     EXPECT_LT(report.relative, 1e-8);
     // Wall pressure on the ramp away from the corner: the post-shock plateau.
     const Mesh& mesh = distributed.mesh;
     std::vector<double> sums{0.0, 0.0};
     for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
-        if (mesh.marker_names[mesh.face_marker[f]] != "wall" || mesh.face_centroid[f].x < 0.9) continue;
+        if (mesh.marker_names[mesh.face_marker[f]] != "wall" || mesh.face_centroid[f].x < 0.9)
+            continue;
         sums[0] += primitive(&solver.state()[std::size_t(mesh.face_owner[f]) * 5], gas).pressure;
         sums[1] += 1.0;
     }
     world().sum_in_place(sums);
     const double ratio = sums[0] / sums[1] / settings.freestream.pressure;
-    if (world().is_root()) std::printf("[ info ] wedge: plateau p2/p1 = %.4f (exact 1.8639)\n", ratio);
+    if (world().is_root())
+        std::printf("[ info ] wedge: plateau p2/p1 = %.4f (exact 1.8639)\n", ratio);
     EXPECT_NEAR(ratio, 1.8639, 0.01 * 1.8639);
     // Shock angle: where the pressure crosses (p1 + p2) / 2 between cells near y = 0.6.
     std::vector<double> crossing{0.0, 0.0};
@@ -158,7 +177,9 @@ TEST(FlowSolver, SupersonicWedgeMatchesTheExactObliqueShock) {
     for (Index f = 0; f < mesh.interior_face_count; ++f) {
         const Index a = mesh.face_owner[f], b = mesh.face_neighbour[f];
         const Vec3 &xa = mesh.cell_centroid[a], &xb = mesh.cell_centroid[b];
-        if (std::abs(xa.y - 0.6) > 0.05 || std::abs(xb.y - 0.6) > 0.05 || a >= mesh.owned_cell_count) continue;
+        if (std::abs(xa.y - 0.6) > 0.05 || std::abs(xb.y - 0.6) > 0.05 ||
+            a >= mesh.owned_cell_count)
+            continue;
         const double pa = primitive(&solver.state()[std::size_t(a) * 5], gas).pressure;
         const double pb = primitive(&solver.state()[std::size_t(b) * 5], gas).pressure;
         if ((pa - middle) * (pb - middle) >= 0.0) continue;
@@ -170,7 +191,8 @@ TEST(FlowSolver, SupersonicWedgeMatchesTheExactObliqueShock) {
     world().sum_in_place(crossing);
     ASSERT_GT(crossing[1], 0.0);
     const double angle = crossing[0] / crossing[1];
-    if (world().is_root()) std::printf("[ info ] wedge: shock angle %.2f deg (exact 31.85)\n", angle);
+    if (world().is_root())
+        std::printf("[ info ] wedge: shock angle %.2f deg (exact 31.85)\n", angle);
     EXPECT_NEAR(angle, 31.85, 1.0);
     // The converged state on 2 ranks equals the 1-rank one to the convergence level.
     const auto global = gather_global(distributed, solver.state(), 5);
@@ -188,18 +210,24 @@ TEST(FlowSolver, ExplicitStepsAreTheSameOnOneAndTwoRanks) {
         int order;
         const char* name;
     };
-    for (const Case& run : {Case{"missile_coarse.msh", 1, "explicit_missile"}, Case{"wedge.msh", 2, "explicit_wedge"}}) {
+    for (const Case& run : {Case{"missile_coarse.msh", 1, "explicit_missile"},
+                            Case{"wedge.msh", 2, "explicit_wedge"}}) {
         DistributedMesh distributed = distribute_mesh(world(), test::mesh(run.mesh));
         GasModel gas;
         FlowSettings settings;
-        settings.freestream = freestream_of(2.5, 35600.0, 236.15, 2.07 * constants::pi / 180, 0.0, gas);
+        settings.freestream =
+            freestream_of(2.5, 35600.0, 236.15, 2.07 * constants::pi / 180, 0.0, gas);
         settings.flux = "ausm_plus";
         settings.order = run.order;
-        settings.boundaries = {{"wall", BoundaryKind::slip_wall},           {"farfield", BoundaryKind::farfield},
-                               {"inflow", BoundaryKind::supersonic_inflow}, {"outflow", BoundaryKind::supersonic_outflow},
-                               {"top", BoundaryKind::farfield},             {"symmetry", BoundaryKind::symmetry}};
+        settings.boundaries = {{"wall", BoundaryKind::slip_wall},
+                               {"farfield", BoundaryKind::farfield},
+                               {"inflow", BoundaryKind::supersonic_inflow},
+                               {"outflow", BoundaryKind::supersonic_outflow},
+                               {"top", BoundaryKind::farfield},
+                               {"symmetry", BoundaryKind::symmetry}};
         FlowSolver solver(world(), distributed, settings);
-        for (int i = 0; i < 20; ++i) solver.explicit_step(0.5);
+        for (int i = 0; i < 20; ++i)
+            solver.explicit_step(0.5);
         const auto global = gather_global(distributed, solver.state(), 5);
         const auto serial = compare_with_serial(run.name, global);
         if (!serial.empty()) {
@@ -227,8 +255,10 @@ TEST(FlowSolver, SodShockTubeWithDualTimeConvergesToTheExactSolution) {
         const Mesh& mesh = distributed.mesh;
         for (Index c = 0; c < mesh.cell_count(); ++c) {
             const bool left = mesh.cell_centroid[c].x < 0.5;
-            const FlowVector u = conservative({left ? 1.0 : 0.125, {0, 0, 0}, left ? 1.0 : 0.1}, settings.gas);
-            for (int k = 0; k < 5; ++k) solver.state()[std::size_t(c) * 5 + k] = u[k];
+            const FlowVector u =
+                conservative({left ? 1.0 : 0.125, {0, 0, 0}, left ? 1.0 : 0.1}, settings.gas);
+            for (int k = 0; k < 5; ++k)
+                solver.state()[std::size_t(c) * 5 + k] = u[k];
         }
         const double dt = 0.2 / cells; // physical CFL about 0.37 at the shock
         int most = 0;
@@ -248,8 +278,9 @@ TEST(FlowSolver, SodShockTubeWithDualTimeConvergesToTheExactSolution) {
         }
         error = world().sum(error) / (0.02 * 0.02); // per unit cross-section: L1 over x in [0, 1]
         if (world().is_root())
-            std::printf("[ info ] Sod, %d cells: L1 density error %.4e, at most %d sub-iterations per step\n", cells,
-                        error, most);
+            std::printf("[ info ] Sod, %d cells: L1 density error %.4e, at most %d sub-iterations "
+                        "per step\n",
+                        cells, error, most);
         errors.push_back(error);
         if (cells == 100) {
             const auto global = gather_global(distributed, solver.state(), 5);
@@ -270,4 +301,56 @@ TEST(FlowSolver, SodShockTubeWithDualTimeConvergesToTheExactSolution) {
     EXPECT_LT(errors[1], 8e-3);
     EXPECT_LT(errors[1], errors[0] / std::sqrt(2.0));
     EXPECT_LT(errors[2], errors[1] / std::sqrt(2.0));
+}
+
+TEST(FlowSolver, ForcesAndGeneralizedForcesOfAUniformPressure) {
+    // A uniform excess pressure dp on the closed box: no net force or moment, and with
+    // phi(x) = x at every face, Q = dp sum(S . x) = 3 dp V (divergence theorem).
+    DistributedMesh distributed = distribute_mesh(world(), test::mesh("freestream_box.msh"));
+    FlowSettings settings;
+    settings.freestream = {1.2, {10.0, 0.0, 0.0}, 1e5};
+    settings.boundaries = {{"farfield", BoundaryKind::farfield}};
+    FlowSolver solver(world(), distributed, settings);
+    const double dp = 250.0;
+    solver.set_uniform({1.2, {10.0, 0.0, 0.0}, 1e5 + dp});
+    const Mesh& mesh = distributed.mesh;
+    const ForceReport f = solver.forces("farfield", {0.3, 0.2, 0.1});
+    EXPECT_LT(norm(f.force_N), 1e-10 * dp);
+    EXPECT_LT(norm(f.moment_Nm), 1e-10 * dp);
+    std::vector<std::vector<Vec3>> shapes(2, std::vector<Vec3>(mesh.boundary_face_count()));
+    for (Index b = 0; b < mesh.boundary_face_count(); ++b) {
+        shapes[0][b] = mesh.face_centroid[mesh.interior_face_count + b];
+        shapes[1][b] = {1.0, 0.0, 0.0};
+    }
+    const std::vector<double> Q = solver.generalized_forces(shapes);
+    // S points out of the fluid (here out of the box): Q = sum (p - p_inf) S . x = 3 dp V.
+    EXPECT_NEAR(Q[0], 3.0 * dp * 1.0, 1e-10 * dp);
+    EXPECT_NEAR(Q[1], 0.0, 1e-10 * dp);
+    const auto cp = solver.pressure_coefficients();
+    for (double value : cp)
+        ASSERT_NEAR(value, dp / solver.dynamic_pressure(), 1e-9);
+}
+
+TEST(FlowSolver, DivergenceNamesTheCellAndItsLocation) {
+    DistributedMesh distributed = distribute_mesh(world(), test::mesh("mixed_box.msh"));
+    FlowSettings settings;
+    settings.freestream = {1.2, {10.0, 0.0, 0.0}, 1e5};
+    settings.boundaries = {{"xmin", BoundaryKind::farfield},
+                           {"xmax", BoundaryKind::farfield},
+                           {"sides", BoundaryKind::slip_wall}};
+    FlowSolver solver(world(), distributed, settings);
+    const Mesh& mesh = distributed.mesh;
+    Index target = -1;
+    for (Index c = 0; c < mesh.owned_cell_count; ++c)
+        if (mesh.cell_global_ids[c] == 100) target = c;
+    if (target >= 0)
+        solver.state()[std::size_t(target) * 5 + 4] = -1.0; // negative energy: negative pressure
+    try {
+        solver.check_state();
+        ADD_FAILURE() << "a negative pressure was not detected";
+    } catch (const FlowDivergence& error) {
+        EXPECT_EQ(error.cell(), 100);
+        EXPECT_NE(std::string(error.what()).find("cell 101 at ("), std::string::npos)
+            << error.what();
+    }
 }

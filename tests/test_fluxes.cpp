@@ -28,7 +28,8 @@ Vec3 random_normal(std::mt19937& random) {
 
 double scale_of(const FlowVector& f) {
     double s = 0.0;
-    for (double v : f) s = std::max(s, std::abs(v));
+    for (double v : f)
+        s = std::max(s, std::abs(v));
     return s;
 }
 
@@ -52,7 +53,8 @@ TEST(Fluxes, ConsistentWithThePhysicalFlux) {
             const FlowVector exact = physical_flux(q, n, grid, air);
             const FlowVector numerical = flux(q, q, n, grid, air);
             for (int k = 0; k < 5; ++k)
-                ASSERT_NEAR(numerical[k], exact[k], 1e-13 * scale_of(exact)) << name << " component " << k;
+                ASSERT_NEAR(numerical[k], exact[k], 1e-13 * scale_of(exact))
+                    << name << " component " << k;
         }
     }
 }
@@ -71,7 +73,8 @@ TEST(Fluxes, GalileanInvariantWithTheGrid) {
             const FlowVector moving = flux(l2, r2, n, dot(v, n), air);
             const FlowVector expected = galilean(at_rest, v);
             for (int k = 0; k < 5; ++k)
-                ASSERT_NEAR(moving[k], expected[k], 1e-10 * scale_of(expected)) << name << " component " << k;
+                ASSERT_NEAR(moving[k], expected[k], 1e-10 * scale_of(expected))
+                    << name << " component " << k;
         }
     }
 }
@@ -82,7 +85,8 @@ TEST(Fluxes, RoeAndAusmPlusAreFullyUpwindInSupersonicFlow) {
     for (const char* name : {"roe", "ausm_plus"}) {
         const FlowVector f = numerical_flux(name)(left, right, n, 0.0, air);
         const FlowVector exact = physical_flux(left, n, 0.0, air);
-        for (int k = 0; k < 5; ++k) EXPECT_NEAR(f[k], exact[k], 1e-12 * scale_of(exact)) << name << " " << k;
+        for (int k = 0; k < 5; ++k)
+            EXPECT_NEAR(f[k], exact[k], 1e-12 * scale_of(exact)) << name << " " << k;
     }
 }
 
@@ -103,10 +107,13 @@ TEST(BoundaryStates, FarFieldKeepsTheFreeStreamAndWallsCarryNoMass) {
         const Primitive mirror = slip_wall_ghost(q, n, grid);
         EXPECT_NEAR(dot(mirror.velocity, n) - grid, -(dot(q.velocity, n) - grid), 1e-10);
     }
-    // Subsonic far field: outflow takes the entropy of the interior, inflow that of the free stream.
+    // Subsonic far field: outflow takes the entropy of the interior, inflow that of the free
+    // stream.
     const Primitive inside{1.0, {100.0, 0.0, 0.0}, 1e5}, outside{1.1, {120.0, 0.0, 0.0}, 1.05e5};
     const Primitive out = farfield_ghost(inside, outside, {1, 0, 0}, 0.0, air);
-    EXPECT_NEAR(out.pressure / std::pow(out.density, 1.4), inside.pressure / std::pow(inside.density, 1.4), 1e-9);
+    EXPECT_NEAR(out.pressure / std::pow(out.density, 1.4),
+                inside.pressure / std::pow(inside.density, 1.4), 1e-9);
     const Primitive in = farfield_ghost(inside, outside, {-1, 0, 0}, 0.0, air);
-    EXPECT_NEAR(in.pressure / std::pow(in.density, 1.4), outside.pressure / std::pow(outside.density, 1.4), 1e-9);
+    EXPECT_NEAR(in.pressure / std::pow(in.density, 1.4),
+                outside.pressure / std::pow(outside.density, 1.4), 1e-9);
 }

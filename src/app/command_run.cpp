@@ -3,9 +3,9 @@
 // partition id and cell volume to HDF5 + XDMF. Later issues add the coupled run.
 #include "app/commands.hpp"
 #include "app/flow_run.hpp"
-#include "flow/flow_config.hpp"
 #include "core/collective_error.hpp"
 #include "core/yaml_config.hpp"
+#include "flow/flow_config.hpp"
 #include "io/field_writer.hpp"
 #include "mesh/quality.hpp"
 #include "parallel/communicator.hpp"
@@ -27,8 +27,8 @@ struct RunConfig {
 
 RunConfig read_run_config(const std::string& path) {
     const ConfigSection root = ConfigSection::load(path);
-    root.allow_only({"case", "mesh", "output", "restart", "gas", "freestream", "numerics", "boundaries", "time",
-                     "motion", "forces", "structure"});
+    root.allow_only({"case", "mesh", "output", "restart", "gas", "freestream", "numerics",
+                     "boundaries", "time", "motion", "forces", "structure"});
     RunConfig config;
     config.name = root.text("case", std::filesystem::path(path).stem().string());
     const ConfigSection mesh = root.section("mesh");
@@ -76,11 +76,13 @@ int run(const std::string& config_path) {
     const Mesh& mesh = distributed.mesh;
     if (config.flow) {
         if (config.partition_file.empty())
-            log(world, "[%7.2f s] read %s (%lld cells), partitioned: edge cut %lld, imbalance %.3f\n", elapsed(),
-                config.mesh.c_str(), (long long)distributed.global_cell_count, report.edge_cut, report.load_imbalance);
+            log(world,
+                "[%7.2f s] read %s (%lld cells), partitioned: edge cut %lld, imbalance %.3f\n",
+                elapsed(), config.mesh.c_str(), (long long)distributed.global_cell_count,
+                report.edge_cut, report.load_imbalance);
         return run_flow(world, distributed, ConfigSection::load(config_path),
-                        {config.name, config.output_directory, config.restart, config.progress_every,
-                         config.checkpoint_every});
+                        {config.name, config.output_directory, config.restart,
+                         config.progress_every, config.checkpoint_every});
     }
     if (config.partition_file.empty())
         log(world, "[%7.2f s] read %s, partitioned: edge cut %lld, imbalance %.3f\n", elapsed(),

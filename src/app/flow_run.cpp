@@ -27,24 +27,28 @@ Coefficients coefficients(const FlowSolver& solver, const ForceSettings& forces)
     const ForceReport f = solver.forces(forces.marker, forces.reference_point_m);
     const double qs = solver.dynamic_pressure() * forces.reference_area_m2;
     const double qsl = qs * forces.reference_length_m;
-    return {f.force_N.x / qs, f.force_N.y / qs, f.force_N.z / qs, f.moment_Nm.x / qsl, f.moment_Nm.y / qsl,
-            f.moment_Nm.z / qsl};
+    return {f.force_N.x / qs,    f.force_N.y / qs,    f.force_N.z / qs,
+            f.moment_Nm.x / qsl, f.moment_Nm.y / qsl, f.moment_Nm.z / qsl};
 }
 
 void write_fields(const Communicator& world, const DistributedMesh& mesh, const FlowSolver& solver,
                   const std::string& path, double time) {
     const Mesh& m = mesh.mesh;
-    std::vector<double> density(m.cell_count()), velocity(std::size_t(m.cell_count()) * 3), pressure(m.cell_count()),
-        mach(m.cell_count());
+    std::vector<double> density(m.cell_count()), velocity(std::size_t(m.cell_count()) * 3),
+        pressure(m.cell_count()), mach(m.cell_count());
     for (Index c = 0; c < m.cell_count(); ++c) {
         const Primitive q = primitive(&solver.state()[std::size_t(c) * 5], solver.settings().gas);
         density[c] = q.density, pressure[c] = q.pressure;
-        velocity[3 * c] = q.velocity.x, velocity[3 * c + 1] = q.velocity.y, velocity[3 * c + 2] = q.velocity.z;
+        velocity[3 * c] = q.velocity.x, velocity[3 * c + 1] = q.velocity.y,
+                     velocity[3 * c + 2] = q.velocity.z;
         mach[c] = norm(q.velocity) / sound_speed(q, solver.settings().gas);
     }
     const std::vector<double> cp = solver.pressure_coefficients();
     write_solution(world, mesh, path,
-                   {{"density", density, 1}, {"velocity", velocity, 3}, {"pressure", pressure, 1}, {"mach", mach, 1}},
+                   {{"density", density, 1},
+                    {"velocity", velocity, 3},
+                    {"pressure", pressure, 1},
+                    {"mach", mach, 1}},
                    {{"pressure_coefficient", cp, 1}}, time);
 }
 
@@ -59,7 +63,8 @@ std::vector<CellField> checkpoint_fields(FlowSolver& solver, bool unsteady) {
 
 } // namespace
 
-int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSection& root, const FlowRunPaths& paths) {
+int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSection& root,
+             const FlowRunPaths& paths) {
     FlowCase flow_case;
     try {
         flow_case = read_flow_case(root);
@@ -82,37 +87,44 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
 
     long long first_iteration = 0;
     double physical_time = 0.0;
-    if (!paths.restart_file.empty() && time.unsteady)
-        throw CollectiveError("restart of unsteady runs is not supported yet (steady runs restart bit for bit)");
     if (!paths.restart_file.empty()) {
         CheckpointInfo info;
         std::vector<std::string> names{"state"};
         const auto fields = read_checkpoint(world, mesh, paths.restart_file, names, info);
         solver.state() = fields.at("state");
-        first_iteration = info.step;
-        physical_time = info.time;
+        const bool steady_checkpoint = info.time == 0.0;
+        if (time.unsteady && !steady_checkpoint)
+            throw CollectiveError(
+                "restart of unsteady runs from an unsteady checkpoint is not supported yet; an "
+                "unsteady run can start from a steady checkpoint (its initial flow)");
+        // An unsteady run starting from a steady solution begins at step 0.
+        first_iteration = time.unsteady ? 0 : info.step;
+        physical_time = time.unsteady ? 0.0 : info.time;
         if (info.residual_reference > 0.0) solver.set_residual_reference(info.residual_reference);
-        log("[%8.2f s] restarted from %s at iteration/step %lld, t = %.6g s\n", elapsed(), paths.restart_file.c_str(),
-            first_iteration, physical_time);
+        log("[%8.2f s] restarted from %s at iteration/step %lld, t = %.6g s\n", elapsed(),
+            paths.restart_file.c_str(), first_iteration, physical_time);
     }
 
     std::unique_ptr<Hdf5File> history_file;
     std::unique_ptr<TimeHistory> history;
     if (world.is_root()) {
         const std::string history_path = (folder / (paths.name + "_history.h5")).string();
-        history_file = std::make_unique<Hdf5File>(history_path, paths.restart_file.empty() || !std::filesystem::exists(history_path)
-                                                                    ? Hdf5Mode::create
-                                                                    : Hdf5Mode::read_write);
-        history = std::make_unique<TimeHistory>(*history_file, "/history",
-                                                std::vector<std::string>{"iteration", "time", "residual", "relative",
-                                                                         "subiterations", "cx", "cy", "cz", "cmx", "cmy",
-                                                                         "cmz"});
+        history_file = std::make_unique<Hdf5File>(
+            history_path, paths.restart_file.empty() || !std::filesystem::exists(history_path)
+                              ? Hdf5Mode::create
+                              : Hdf5Mode::read_write);
+        history = std::make_unique<TimeHistory>(
+            *history_file, "/history",
+            std::vector<std::string>{"iteration", "time", "residual", "relative", "subiterations",
+                                     "cx", "cy", "cz", "cmx", "cmy", "cmz"});
     }
-    auto record = [&](long long iteration, double t, const ResidualReport& residual, int subiterations) {
+    auto record = [&](long long iteration, double t, const ResidualReport& residual,
+                      int subiterations) {
         const Coefficients c = coefficients(solver, flow_case.forces);
         if (history)
-            history->append(std::vector<double>{double(iteration), t, residual.density_rms, residual.relative,
-                                                double(subiterations), c.cx, c.cy, c.cz, c.cmx, c.cmy, c.cmz});
+            history->append(std::vector<double>{double(iteration), t, residual.density_rms,
+                                                residual.relative, double(subiterations), c.cx,
+                                                c.cy, c.cz, c.cmx, c.cmy, c.cmz});
         return c;
     };
     std::vector<double> last_good = solver.state();
@@ -121,11 +133,13 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
         write_checkpoint(world, mesh, checkpoint_path, checkpoint_fields(solver, time.unsteady),
                          {iteration, physical_time, solver.residual_reference()});
         write_fields(world, mesh, solver, solution_path, physical_time);
-        throw CollectiveError(std::string(error.what()) + "; the last good state is in " + checkpoint_path);
+        throw CollectiveError(std::string(error.what()) + "; the last good state is in " +
+                              checkpoint_path);
     };
 
     if (!time.unsteady) {
-        log("[%8.2f s] steady run: %s flux, order %d, CFL %.3g -> %.3g over %d iterations, target %.1f orders\n",
+        log("[%8.2f s] steady run: %s flux, order %d, CFL %.3g -> %.3g over %d iterations, target "
+            "%.1f orders\n",
             elapsed(), flow_case.flow.flux.c_str(), flow_case.flow.order, time.cfl_start, time.cfl,
             time.cfl_ramp_iterations, time.residual_drop_orders);
         const double target = std::pow(10.0, -time.residual_drop_orders);
@@ -143,17 +157,21 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
             const Coefficients c = record(iteration, 0.0, residual, 0);
             const bool done = residual.relative < target;
             if (iteration % paths.progress_every == 0 || done) {
-                const double per_iteration = std::chrono::duration<double>(Clock::now() - last).count() /
-                                             (iteration % paths.progress_every == 0 && iteration > first_iteration
-                                                  ? paths.progress_every
-                                                  : 1);
+                const double per_iteration =
+                    std::chrono::duration<double>(Clock::now() - last).count() /
+                    (iteration % paths.progress_every == 0 && iteration > first_iteration
+                         ? paths.progress_every
+                         : 1);
                 last = Clock::now();
-                log("[%8.2f s] iter %6lld  res %.3e (%6.2f orders)  CX %+.5f  CY %+.5f  CZ %+.5f  Cm_y %+.5f  "
+                log("[%8.2f s] iter %6lld  res %.3e (%6.2f orders)  CX %+.5f  CY %+.5f  CZ %+.5f  "
+                    "Cm_y %+.5f  "
                     "%.3f s/iter  ETA %.0f s\n",
-                    elapsed(), iteration, residual.density_rms, -std::log10(residual.relative), c.cx, c.cy, c.cz,
-                    c.cmy, per_iteration, per_iteration * double(first_iteration + time.max_iterations - iteration));
+                    elapsed(), iteration, residual.density_rms, -std::log10(residual.relative),
+                    c.cx, c.cy, c.cz, c.cmy, per_iteration,
+                    per_iteration * double(first_iteration + time.max_iterations - iteration));
             }
-            if (paths.checkpoint_every > 0 && iteration > 0 && iteration % paths.checkpoint_every == 0)
+            if (paths.checkpoint_every > 0 && iteration > 0 &&
+                iteration % paths.checkpoint_every == 0)
                 write_checkpoint(world, mesh, checkpoint_path, checkpoint_fields(solver, false),
                                  {iteration + 1, 0.0, solver.residual_reference()});
             if (done) break;
@@ -163,13 +181,17 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
                          {completed, 0.0, solver.residual_reference()});
         write_fields(world, mesh, solver, solution_path, 0.0);
         const Coefficients c = coefficients(solver, flow_case.forces);
-        const double x_cp = flow_case.forces.reference_point_m.x -
-                            c.cmy * flow_case.forces.reference_length_m / (c.cz != 0.0 ? c.cz : 1.0);
-        log("[%8.2f s] %s after %lld iterations: residual fell %.2f orders; CX %+.6f CY %+.6f CZ %+.6f, Cm_y %+.6f, "
+        const double x_cp =
+            flow_case.forces.reference_point_m.x -
+            c.cmy * flow_case.forces.reference_length_m / (c.cz != 0.0 ? c.cz : 1.0);
+        log("[%8.2f s] %s after %lld iterations: residual fell %.2f orders; CX %+.6f CY %+.6f CZ "
+            "%+.6f, Cm_y %+.6f, "
             "centre of pressure x = %.4f m\n",
-            elapsed(), residual.relative < target ? "converged" : "NOT converged", completed - first_iteration,
-            -std::log10(residual.relative), c.cx, c.cy, c.cz, c.cmy, x_cp);
-        log("[%8.2f s] wrote %s, %s and the history\n", elapsed(), solution_path.c_str(), checkpoint_path.c_str());
+            elapsed(), residual.relative < target ? "converged" : "NOT converged",
+            completed - first_iteration, -std::log10(residual.relative), c.cx, c.cy, c.cz, c.cmy,
+            x_cp);
+        log("[%8.2f s] wrote %s, %s and the history\n", elapsed(), solution_path.c_str(),
+            checkpoint_path.c_str());
         return residual.relative < target ? 0 : 3; // 3: ended without reaching the target
     }
 
@@ -180,10 +202,16 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
         settings.centre_of_mass_m = flow_case.motion.centre_of_mass_m;
         settings.rigid = constant_spin(flow_case.motion.spin_rate_rad_per_s);
         motion = std::make_unique<MeshMotion>(world, mesh, settings);
+        // An invalid cell after a motion update stops the run; keep the flow first.
+        motion->on_invalid_mesh = [&](const MotionReport&) {
+            write_checkpoint(world, mesh, checkpoint_path, checkpoint_fields(solver, true),
+                             {0, physical_time, solver.residual_reference()});
+        };
     }
-    log("[%8.2f s] unsteady run: %d steps of %.4g s, at most %d sub-iterations (%.1f orders), motion %s\n", elapsed(),
-        time.steps, time.time_step_s, time.max_subiterations, time.subiteration_drop_orders,
-        flow_case.motion.type.c_str());
+    log("[%8.2f s] unsteady run: %d steps of %.4g s, at most %d sub-iterations (%.1f orders), "
+        "motion %s\n",
+        elapsed(), time.steps, time.time_step_s, time.max_subiterations,
+        time.subiteration_drop_orders, flow_case.motion.type.c_str());
     const double target = std::pow(10.0, -time.subiteration_drop_orders);
     for (long long step = first_iteration; step < time.steps; ++step) {
         physical_time = double(step + 1) * time.time_step_s;
@@ -201,10 +229,17 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
             if (residual.relative < target) break;
         }
         solver.end_physical_step();
-        const Coefficients c = record(step, physical_time, residual, sub + 1);
-        if (step % paths.progress_every == 0 || step + 1 == time.steps)
-            log("[%8.2f s] step %6lld  t %.5f s  %2d sub-iterations (%.2f orders)  CX %+.5f  CZ %+.5f  Cm_y %+.5f\n",
-                elapsed(), step, physical_time, sub + 1, -std::log10(residual.relative), c.cx, c.cz, c.cmy);
+        const Coefficients c =
+            record(step, physical_time, residual, std::min(sub + 1, time.max_subiterations));
+        if (step % paths.progress_every == 0 || step + 1 == time.steps) {
+            const double per_step = elapsed() / double(step - first_iteration + 1);
+            log("[%8.2f s] step %6lld  t %.5f s  %2d sub-iterations (%.2f orders)  CX %+.5f  CZ "
+                "%+.5f  Cm_y %+.5f  "
+                "%.2f s/step  ETA %.0f s\n",
+                elapsed(), step, physical_time, std::min(sub + 1, time.max_subiterations),
+                -std::log10(residual.relative), c.cx, c.cz, c.cmy, per_step,
+                per_step * double(time.steps - step - 1));
+        }
         if (paths.checkpoint_every > 0 && (step + 1) % paths.checkpoint_every == 0)
             write_checkpoint(world, mesh, checkpoint_path, checkpoint_fields(solver, true),
                              {step + 1, physical_time, solver.residual_reference()});

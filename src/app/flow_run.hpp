@@ -15,6 +15,7 @@ struct FlowRunPaths {
     int progress_every = 10, checkpoint_every = 200;
 };
 
-int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSection& root, const FlowRunPaths& paths);
+int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSection& root,
+             const FlowRunPaths& paths);
 
 } // namespace spinflex::app

@@ -12,7 +12,9 @@ double TimeSettings::cfl_at(int iteration) const {
     return cfl_start + (cfl - cfl_start) * double(iteration) / cfl_ramp_iterations;
 }
 
-bool has_flow_sections(const ConfigSection& root) { return root.has("freestream") || root.has("time"); }
+bool has_flow_sections(const ConfigSection& root) {
+    return root.has("freestream") || root.has("time");
+}
 
 namespace {
 
@@ -22,8 +24,10 @@ Vec3 vector_of(const ConfigSection& section, const std::string& key) {
     return {v[0], v[1], v[2]};
 }
 
-void positive(const ConfigSection& section, const std::string& key, double value, const char* unit) {
-    if (!(value > 0.0) || !std::isfinite(value)) section.fail(key, std::string("must be positive (") + unit + ")");
+void positive(const ConfigSection& section, const std::string& key, double value,
+              const char* unit) {
+    if (!(value > 0.0) || !std::isfinite(value))
+        section.fail(key, std::string("must be positive (") + unit + ")");
 }
 
 } // namespace
@@ -35,7 +39,8 @@ FlowCase read_flow_case(const ConfigSection& root) {
         const ConfigSection gas = root.section("gas");
         gas.allow_only({"gamma", "gas_constant"});
         flow.gas.gamma = gas.number("gamma", flow.gas.gamma);
-        flow.gas.gas_constant_J_per_kgK = gas.number("gas_constant", flow.gas.gas_constant_J_per_kgK);
+        flow.gas.gas_constant_J_per_kgK =
+            gas.number("gas_constant", flow.gas.gas_constant_J_per_kgK);
         if (!(flow.gas.gamma > 1.0)) gas.fail("gamma", "must exceed 1");
         positive(gas, "gas_constant", flow.gas.gas_constant_J_per_kgK, "J/(kg K)");
     }
@@ -60,8 +65,9 @@ FlowCase read_flow_case(const ConfigSection& root) {
 
     if (root.has("numerics")) {
         const ConfigSection numerics = root.section("numerics");
-        numerics.allow_only({"flux", "order", "limiter", "venkatakrishnan_k", "freeze_limiter_after_orders",
-                             "lusgs_relaxation", "first_order_iterations"});
+        numerics.allow_only({"flux", "order", "limiter", "venkatakrishnan_k",
+                             "freeze_limiter_after_orders", "lusgs_relaxation",
+                             "first_order_iterations"});
         flow.flux = numerics.text("flux", flow.flux);
         try {
             numerical_flux(flow.flux);
@@ -76,7 +82,8 @@ FlowCase read_flow_case(const ConfigSection& root) {
         flow.freeze_limiter_after_orders = numerics.number("freeze_limiter_after_orders", 0.0);
         flow.lusgs_relaxation = numerics.number("lusgs_relaxation", 1.0);
         flow.first_order_iterations = int(numerics.integer("first_order_iterations", 0));
-        if (flow.first_order_iterations < 0) numerics.fail("first_order_iterations", "must not be negative");
+        if (flow.first_order_iterations < 0)
+            numerics.fail("first_order_iterations", "must not be negative");
         if (flow.lusgs_relaxation < 1.0) numerics.fail("lusgs_relaxation", "must be at least 1");
     }
 
@@ -95,8 +102,9 @@ FlowCase read_flow_case(const ConfigSection& root) {
     }
 
     const ConfigSection time = root.section("time");
-    time.allow_only({"mode", "cfl", "cfl_start", "cfl_ramp_iterations", "max_iterations", "residual_drop_orders",
-                     "time_step", "steps", "max_subiterations", "subiteration_drop_orders"});
+    time.allow_only({"mode", "cfl", "cfl_start", "cfl_ramp_iterations", "max_iterations",
+                     "residual_drop_orders", "time_step", "steps", "max_subiterations",
+                     "subiteration_drop_orders"});
     TimeSettings& t = result.time;
     const std::string mode = time.text("mode");
     if (mode != "steady" && mode != "unsteady") time.fail("mode", "must be steady or unsteady");
@@ -115,7 +123,8 @@ FlowCase read_flow_case(const ConfigSection& root) {
         if (t.steps < 1) time.fail("steps", "must be at least 1");
         t.max_subiterations = int(time.integer("max_subiterations", t.max_subiterations));
         if (t.max_subiterations < 1) time.fail("max_subiterations", "must be at least 1");
-        t.subiteration_drop_orders = time.number("subiteration_drop_orders", t.subiteration_drop_orders);
+        t.subiteration_drop_orders =
+            time.number("subiteration_drop_orders", t.subiteration_drop_orders);
     } else if (t.max_iterations < 1) {
         time.fail("max_iterations", "must be at least 1");
     }
@@ -127,14 +136,17 @@ FlowCase read_flow_case(const ConfigSection& root) {
         if (result.motion.type != "none" && result.motion.type != "spin")
             motion.fail("type", "must be none or spin (prescribed motions)");
         result.motion.spin_rate_rad_per_s = motion.number("spin_rate", 0.0);
-        if (motion.has("centre_of_mass")) result.motion.centre_of_mass_m = vector_of(motion, "centre_of_mass");
-        if (result.motion.type != "none" && !t.unsteady) motion.fail("type", "a moving mesh needs time.mode: unsteady");
+        if (motion.has("centre_of_mass"))
+            result.motion.centre_of_mass_m = vector_of(motion, "centre_of_mass");
+        if (result.motion.type != "none" && !t.unsteady)
+            motion.fail("type", "a moving mesh needs time.mode: unsteady");
     }
     if (root.has("forces")) {
         const ConfigSection forces = root.section("forces");
         forces.allow_only({"marker", "reference_point", "reference_area", "reference_length"});
         result.forces.marker = forces.text("marker", "wall");
-        if (forces.has("reference_point")) result.forces.reference_point_m = vector_of(forces, "reference_point");
+        if (forces.has("reference_point"))
+            result.forces.reference_point_m = vector_of(forces, "reference_point");
         result.forces.reference_area_m2 = forces.number("reference_area", 1.0);
         result.forces.reference_length_m = forces.number("reference_length", 1.0);
         positive(forces, "reference_area", result.forces.reference_area_m2, "m^2");

@@ -10,14 +10,17 @@
 
 namespace spinflex {
 
-FlowSolver::FlowSolver(const Communicator& communicator, DistributedMesh& distributed, FlowSettings settings)
+FlowSolver::FlowSolver(const Communicator& communicator, DistributedMesh& distributed,
+                       FlowSettings settings)
     : communicator_(communicator), distributed_(distributed), settings_(std::move(settings)),
       flux_(numerical_flux(settings_.flux)) {
     const Mesh& mesh = distributed_.mesh;
-    if (settings_.order != 1 && settings_.order != 2) throw CollectiveError("flow: order must be 1 or 2");
+    if (settings_.order != 1 && settings_.order != 2)
+        throw CollectiveError("flow: order must be 1 or 2");
     for (const std::string& marker : mesh.marker_names) {
-        const auto it = std::find_if(settings_.boundaries.begin(), settings_.boundaries.end(),
-                                     [&](const auto& entry) { return marker_matches(marker, entry.first); });
+        const auto it =
+            std::find_if(settings_.boundaries.begin(), settings_.boundaries.end(),
+                         [&](const auto& entry) { return marker_matches(marker, entry.first); });
         if (it == settings_.boundaries.end())
             throw CollectiveError("flow: no boundary condition for marker '" + marker +
                                   "' (give one in the 'boundaries' section)");
@@ -46,17 +49,22 @@ void FlowSolver::update_geometry_caches() {
 void FlowSolver::set_uniform(const Primitive& q) {
     const FlowVector u = conservative(q, settings_.gas);
     for (std::size_t c = 0; c < state_.size() / 5; ++c)
-        for (int k = 0; k < 5; ++k) state_[5 * c + k] = u[k];
+        for (int k = 0; k < 5; ++k)
+            state_[5 * c + k] = u[k];
 }
 
-BoundaryKind FlowSolver::boundary_of(Index marker) const { return marker_kind_[marker]; }
+BoundaryKind FlowSolver::boundary_of(Index marker) const {
+    return marker_kind_[marker];
+}
 
 double FlowSolver::grid_speed(Index f) const {
     const double w = face_grid_flux_[f];
     return w == 0.0 ? 0.0 : w / norm(distributed_.mesh.face_area_vector[f]);
 }
 
-void FlowSolver::exchange_state() { distributed_.cell_halo.exchange(state_, 5); }
+void FlowSolver::exchange_state() {
+    distributed_.cell_halo.exchange(state_, 5);
+}
 
 void FlowSolver::compute_primitives() {
     const Index cells = distributed_.mesh.cell_count();
@@ -64,14 +72,18 @@ void FlowSolver::compute_primitives() {
     for (Index c = 0; c < cells; ++c) {
         const Primitive q = primitive(&state_[std::size_t(c) * 5], settings_.gas);
         double* p = &primitives_[std::size_t(c) * 5];
-        p[0] = q.density, p[1] = q.velocity.x, p[2] = q.velocity.y, p[3] = q.velocity.z, p[4] = q.pressure;
+        p[0] = q.density, p[1] = q.velocity.x, p[2] = q.velocity.y, p[3] = q.velocity.z,
+        p[4] = q.pressure;
     }
 }
 
 namespace {
-Primitive to_primitive(const double* p) { return {p[0], {p[1], p[2], p[3]}, p[4]}; }
+Primitive to_primitive(const double* p) {
+    return {p[0], {p[1], p[2], p[3]}, p[4]};
+}
 void store(const Primitive& q, double* p) {
-    p[0] = q.density, p[1] = q.velocity.x, p[2] = q.velocity.y, p[3] = q.velocity.z, p[4] = q.pressure;
+    p[0] = q.density, p[1] = q.velocity.x, p[2] = q.velocity.y, p[3] = q.velocity.z,
+    p[4] = q.pressure;
 }
 } // namespace
 
@@ -82,8 +94,9 @@ void FlowSolver::compute_boundary_ghosts() {
         const Vec3& s = mesh.face_area_vector[f];
         const Vec3 unit = s * (1.0 / norm(s));
         const Primitive inside = to_primitive(&primitives_[std::size_t(mesh.face_owner[f]) * 5]);
-        const Primitive ghost = ghost_state(boundary_of(mesh.face_marker[f]), inside, settings_.freestream, unit,
-                                            grid_speed(f), settings_.gas);
+        const Primitive ghost =
+            ghost_state(boundary_of(mesh.face_marker[f]), inside, settings_.freestream, unit,
+                        grid_speed(f), settings_.gas);
         store(ghost, &ghosts_[std::size_t(f - mesh.interior_face_count) * 5]);
     }
 }
@@ -91,8 +104,9 @@ void FlowSolver::compute_boundary_ghosts() {
 void FlowSolver::compute_gradients() {
     const Mesh& mesh = distributed_.mesh;
     least_squares_gradients(mesh, stencil_, lsq_, primitives_, ghosts_, gradients_);
-    limit_gradients(mesh, stencil_, settings_.limiter, settings_.venkatakrishnan_k, reference_values_, primitives_, ghosts_,
-                    gradients_, &frozen_limiter_, limiter_frozen_);
+    limit_gradients(mesh, stencil_, settings_.limiter, settings_.venkatakrishnan_k,
+                    reference_values_, primitives_, ghosts_, gradients_, &frozen_limiter_,
+                    limiter_frozen_);
     distributed_.cell_halo.exchange(gradients_, 15);
 }
 
@@ -107,9 +121,11 @@ void FlowSolver::compute_residual() {
         const double* g = &gradients_[std::size_t(c) * 15];
         const Vec3 d = x - mesh.cell_centroid[c];
         double r[5];
-        for (int k = 0; k < 5; ++k) r[k] = q[k] + g[3 * k] * d.x + g[3 * k + 1] * d.y + g[3 * k + 2] * d.z;
+        for (int k = 0; k < 5; ++k)
+            r[k] = q[k] + g[3 * k] * d.x + g[3 * k + 1] * d.y + g[3 * k + 2] * d.z;
         // Keep positivity (and finite values): first order at this face otherwise.
-        if (!(r[0] > 0.0) || !(r[4] > 0.0) || !std::isfinite(r[1] + r[2] + r[3])) return to_primitive(q);
+        if (!(r[0] > 0.0) || !(r[4] > 0.0) || !std::isfinite(r[1] + r[2] + r[3]))
+            return to_primitive(q);
         return to_primitive(r);
     };
     for (Index f = 0; f < mesh.interior_face_count; ++f) {
@@ -118,12 +134,15 @@ void FlowSolver::compute_residual() {
         const double area = norm(s);
         const Vec3 unit = s * (1.0 / area);
         const Vec3& x = mesh.face_centroid[f];
-        const FlowVector F = flux_(reconstruct(o, x), reconstruct(n, x), unit, grid_speed(f), settings_.gas);
+        const FlowVector F =
+            flux_(reconstruct(o, x), reconstruct(n, x), unit, grid_speed(f), settings_.gas);
         double* ro = &residual_[std::size_t(o) * 5];
-        for (int k = 0; k < 5; ++k) ro[k] += F[k] * area;
+        for (int k = 0; k < 5; ++k)
+            ro[k] += F[k] * area;
         if (n < owned) {
             double* rn = &residual_[std::size_t(n) * 5];
-            for (int k = 0; k < 5; ++k) rn[k] -= F[k] * area;
+            for (int k = 0; k < 5; ++k)
+                rn[k] -= F[k] * area;
         }
     }
     for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
@@ -131,10 +150,12 @@ void FlowSolver::compute_residual() {
         const Vec3& s = mesh.face_area_vector[f];
         const double area = norm(s);
         const Vec3 unit = s * (1.0 / area);
-        const FlowVector F = boundary_flux(boundary_of(mesh.face_marker[f]), reconstruct(o, mesh.face_centroid[f]),
-                                           settings_.freestream, unit, grid_speed(f), flux_, settings_.gas);
+        const FlowVector F =
+            boundary_flux(boundary_of(mesh.face_marker[f]), reconstruct(o, mesh.face_centroid[f]),
+                          settings_.freestream, unit, grid_speed(f), flux_, settings_.gas);
         double* ro = &residual_[std::size_t(o) * 5];
-        for (int k = 0; k < 5; ++k) ro[k] += F[k] * area;
+        for (int k = 0; k < 5; ++k)
+            ro[k] += F[k] * area;
     }
     if (time_step_ > 0.0) {
         // Dual time: BDF1 on the first physical step, BDF2 after.
@@ -158,10 +179,12 @@ void FlowSolver::compute_spectral_radii() {
         const Vec3& s = mesh.face_area_vector[f];
         const Vec3 unit = s * (1.0 / norm(s));
         const double* a = &primitives_[std::size_t(mesh.face_owner[f]) * 5];
-        const double* b = f < mesh.interior_face_count ? &primitives_[std::size_t(mesh.face_neighbour[f]) * 5]
-                                                        : &ghosts_[std::size_t(f - mesh.interior_face_count) * 5];
+        const double* b = f < mesh.interior_face_count
+                              ? &primitives_[std::size_t(mesh.face_neighbour[f]) * 5]
+                              : &ghosts_[std::size_t(f - mesh.interior_face_count) * 5];
         double m[5];
-        for (int k = 0; k < 5; ++k) m[k] = 0.5 * (a[k] + b[k]);
+        for (int k = 0; k < 5; ++k)
+            m[k] = 0.5 * (a[k] + b[k]);
         const Primitive q = to_primitive(m);
         face_lambda_[f] = std::abs(dot(q.velocity, unit) - grid_speed(f)) + sound_speed(q, gas);
     }
@@ -177,11 +200,13 @@ ResidualReport FlowSolver::measure() {
     sum = communicator_.sum(sum);
     ResidualReport report;
     report.density_rms = std::sqrt(sum / double(distributed_.global_cell_count));
-    if (reference_residual_ <= 0.0) reference_residual_ = report.density_rms > 0 ? report.density_rms : 1.0;
+    if (reference_residual_ <= 0.0)
+        reference_residual_ = report.density_rms > 0 ? report.density_rms : 1.0;
     if (first_residual_ <= 0.0) first_residual_ = reference_residual_;
     report.relative = report.density_rms / reference_residual_;
     if (settings_.freeze_limiter_after_orders > 0 && !limiter_frozen_ &&
-        report.density_rms / first_residual_ < std::pow(10.0, -settings_.freeze_limiter_after_orders))
+        report.density_rms / first_residual_ <
+            std::pow(10.0, -settings_.freeze_limiter_after_orders))
         limiter_frozen_ = true;
     return report;
 }
@@ -205,7 +230,8 @@ ResidualReport FlowSolver::iterate(double cfl) {
     std::vector<double> diagonal(owned, 0.0);
     for (Index i = 0; i < owned; ++i) {
         double sum = 0.0;
-        for (Index f : mesh.faces_of_cell(i)) sum += face_lambda_[f] * norm(mesh.face_area_vector[f]);
+        for (Index f : mesh.faces_of_cell(i))
+            sum += face_lambda_[f] * norm(mesh.face_area_vector[f]);
         // V / dtau = sum(lambda |S|) / CFL with the local pseudo-time step.
         diagonal[i] = sum / cfl + 0.5 * omega * sum + unsteady_diagonal * mesh.cell_volume[i];
     }
@@ -221,10 +247,14 @@ ResidualReport FlowSolver::iterate(double cfl) {
         const double* u = &state_[std::size_t(j) * 5];
         const double* du = &delta[std::size_t(j) * 5];
         double perturbed[5];
-        for (int k = 0; k < 5; ++k) perturbed[k] = u[k] + du[k];
-        const FlowVector f1 = physical_flux(primitive(perturbed, settings_.gas), unit, speed, settings_.gas);
-        const FlowVector f0 = physical_flux(primitive(u, settings_.gas), unit, speed, settings_.gas);
-        for (int k = 0; k < 5; ++k) sum[k] += 0.5 * ((f1[k] - f0[k]) * area - omega * face_lambda_[f] * area * du[k]);
+        for (int k = 0; k < 5; ++k)
+            perturbed[k] = u[k] + du[k];
+        const FlowVector f1 =
+            physical_flux(primitive(perturbed, settings_.gas), unit, speed, settings_.gas);
+        const FlowVector f0 =
+            physical_flux(primitive(u, settings_.gas), unit, speed, settings_.gas);
+        for (int k = 0; k < 5; ++k)
+            sum[k] += 0.5 * ((f1[k] - f0[k]) * area - omega * face_lambda_[f] * area * du[k]);
     };
     for (Index i = 0; i < owned; ++i) { // forward sweep (lower neighbours)
         double sum[5] = {};
@@ -234,7 +264,8 @@ ResidualReport FlowSolver::iterate(double cfl) {
             if (j < i) add_neighbour(i, f, sum);
         }
         for (int k = 0; k < 5; ++k)
-            delta[std::size_t(i) * 5 + k] = (-residual_[std::size_t(i) * 5 + k] - sum[k]) / diagonal[i];
+            delta[std::size_t(i) * 5 + k] =
+                (-residual_[std::size_t(i) * 5 + k] - sum[k]) / diagonal[i];
         limit_correction(&state_[std::size_t(i) * 5], &delta[std::size_t(i) * 5]);
     }
     for (Index i = owned - 1; i >= 0; --i) { // backward sweep (upper neighbours, owned only)
@@ -244,10 +275,12 @@ ResidualReport FlowSolver::iterate(double cfl) {
             const Index j = mesh.face_owner[f] == i ? mesh.face_neighbour[f] : mesh.face_owner[f];
             if (j > i && j < owned) add_neighbour(i, f, sum);
         }
-        for (int k = 0; k < 5; ++k) delta[std::size_t(i) * 5 + k] -= sum[k] / diagonal[i];
+        for (int k = 0; k < 5; ++k)
+            delta[std::size_t(i) * 5 + k] -= sum[k] / diagonal[i];
         limit_correction(&state_[std::size_t(i) * 5], &delta[std::size_t(i) * 5]);
     }
-    for (std::size_t k = 0; k < delta.size(); ++k) state_[k] += delta[k];
+    for (std::size_t k = 0; k < delta.size(); ++k)
+        state_[k] += delta[k];
     check_state();
     return report;
 }
@@ -267,14 +300,16 @@ void FlowSolver::limit_correction(const double* u, double* du) const {
             break;
         }
         double trial[5];
-        for (int k = 0; k < 5; ++k) trial[k] = u[k] + factor * du[k];
+        for (int k = 0; k < 5; ++k)
+            trial[k] = u[k] + factor * du[k];
         const Primitive q = primitive(trial, settings_.gas);
-        if (q.density > 0.5 * old.density && q.density < 2.0 * old.density && q.pressure > 0.5 * old.pressure &&
-            q.pressure < 2.0 * old.pressure)
+        if (q.density > 0.5 * old.density && q.density < 2.0 * old.density &&
+            q.pressure > 0.5 * old.pressure && q.pressure < 2.0 * old.pressure)
             break;
     }
     if (factor == 1.0) return;
-    for (int k = 0; k < 5; ++k) du[k] *= factor;
+    for (int k = 0; k < 5; ++k)
+        du[k] *= factor;
 }
 
 ResidualReport FlowSolver::explicit_step(double cfl) {
@@ -289,9 +324,11 @@ ResidualReport FlowSolver::explicit_step(double cfl) {
     const ResidualReport report = measure();
     for (Index i = 0; i < mesh.owned_cell_count; ++i) {
         double sum = 0.0;
-        for (Index f : mesh.faces_of_cell(i)) sum += face_lambda_[f] * norm(mesh.face_area_vector[f]);
+        for (Index f : mesh.faces_of_cell(i))
+            sum += face_lambda_[f] * norm(mesh.face_area_vector[f]);
         const double step = cfl / sum; // dtau / V
-        for (int k = 0; k < 5; ++k) state_[std::size_t(i) * 5 + k] -= step * residual_[std::size_t(i) * 5 + k];
+        for (int k = 0; k < 5; ++k)
+            state_[std::size_t(i) * 5 + k] -= step * residual_[std::size_t(i) * 5 + k];
     }
     check_state();
     return report;
@@ -302,20 +339,26 @@ void FlowSolver::check_state() const {
     Index bad = -1;
     for (Index i = 0; i < mesh.owned_cell_count && bad < 0; ++i) {
         const Primitive q = primitive(&state_[std::size_t(i) * 5], settings_.gas);
-        if (!(q.density > 0.0) || !(q.pressure > 0.0) || !std::isfinite(q.density + q.pressure)) bad = i;
+        if (!(q.density > 0.0) || !(q.pressure > 0.0) || !std::isfinite(q.density + q.pressure))
+            bad = i;
     }
     if (!communicator_.any(bad >= 0)) return;
     std::vector<double> mine;
     if (bad >= 0) {
         const Primitive q = primitive(&state_[std::size_t(bad) * 5], settings_.gas);
         const Vec3& x = mesh.cell_centroid[bad];
-        mine = {double(mesh.cell_global_ids.empty() ? bad : mesh.cell_global_ids[bad]), x.x, x.y, x.z, q.density,
+        mine = {double(mesh.cell_global_ids.empty() ? bad : mesh.cell_global_ids[bad]),
+                x.x,
+                x.y,
+                x.z,
+                q.density,
                 q.pressure};
     }
     const auto all = communicator_.all_gather(mine);
     char message[320];
     std::snprintf(message, sizeof message,
-                  "the flow diverged: cell %lld at (%.4f, %.4f, %.4f) m has density %.4g kg/m^3 and pressure %.4g Pa "
+                  "the flow diverged: cell %lld at (%.4f, %.4f, %.4f) m has density %.4g kg/m^3 "
+                  "and pressure %.4g Pa "
                   "(lower the CFL number, start first order or with the Rusanov flux)",
                   (long long)all[0] + 1, all[1], all[2], all[3], all[4], all[5]);
     throw FlowDivergence(message, GlobalIndex(all[0]), {all[1], all[2], all[3]});
@@ -349,13 +392,16 @@ void FlowSolver::begin_physical_step(double dt) {
     }
     const bool bdf2 = physical_step_ > 0;
     for (Index f = 0; f < mesh.face_count(); ++f)
-        face_grid_flux_[f] = bdf2 ? (3.0 * swept[f] - swept_previous_[f]) / (2.0 * dt) : swept[f] / dt;
+        face_grid_flux_[f] =
+            bdf2 ? (3.0 * swept[f] - swept_previous_[f]) / (2.0 * dt) : swept[f] / dt;
     swept_previous_ = swept;
     time_step_ = dt;
     reference_residual_ = -1.0;
 }
 
-void FlowSolver::end_physical_step() { ++physical_step_; }
+void FlowSolver::end_physical_step() {
+    ++physical_step_;
+}
 
 double FlowSolver::dynamic_pressure() const {
     const Primitive& inf = settings_.freestream;
@@ -368,7 +414,8 @@ ForceReport FlowSolver::forces(const std::string& marker, const Vec3& reference)
     const double p_inf = settings_.freestream.pressure;
     for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
         if (!marker_matches(mesh.marker_names[mesh.face_marker[f]], marker)) continue;
-        const double p = primitive(&state_[std::size_t(mesh.face_owner[f]) * 5], settings_.gas).pressure;
+        const double p =
+            primitive(&state_[std::size_t(mesh.face_owner[f]) * 5], settings_.gas).pressure;
         const Vec3 force = mesh.face_area_vector[f] * (p - p_inf); // S points into the body
         const Vec3 moment = cross(mesh.face_centroid[f] - reference, force);
         sums[0] += force.x, sums[1] += force.y, sums[2] += force.z;
@@ -378,14 +425,17 @@ ForceReport FlowSolver::forces(const std::string& marker, const Vec3& reference)
     return {{sums[0], sums[1], sums[2]}, {sums[3], sums[4], sums[5]}};
 }
 
-std::vector<double> FlowSolver::generalized_forces(const std::vector<std::vector<Vec3>>& shapes) const {
+std::vector<double>
+FlowSolver::generalized_forces(const std::vector<std::vector<Vec3>>& shapes) const {
     const Mesh& mesh = distributed_.mesh;
     std::vector<double> Q(shapes.size(), 0.0);
     const double p_inf = settings_.freestream.pressure;
     for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
-        const double p = primitive(&state_[std::size_t(mesh.face_owner[f]) * 5], settings_.gas).pressure;
+        const double p =
+            primitive(&state_[std::size_t(mesh.face_owner[f]) * 5], settings_.gas).pressure;
         const Vec3 force = mesh.face_area_vector[f] * (p - p_inf);
-        for (std::size_t j = 0; j < shapes.size(); ++j) Q[j] += dot(force, shapes[j][f - mesh.interior_face_count]);
+        for (std::size_t j = 0; j < shapes.size(); ++j)
+            Q[j] += dot(force, shapes[j][f - mesh.interior_face_count]);
     }
     communicator_.sum_in_place(Q);
     return Q;
@@ -396,7 +446,10 @@ std::vector<double> FlowSolver::pressure_coefficients() const {
     std::vector<double> cp;
     const double q = dynamic_pressure(), p_inf = settings_.freestream.pressure;
     for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f)
-        cp.push_back((primitive(&state_[std::size_t(mesh.face_owner[f]) * 5], settings_.gas).pressure - p_inf) / q);
+        cp.push_back(
+            (primitive(&state_[std::size_t(mesh.face_owner[f]) * 5], settings_.gas).pressure -
+             p_inf) /
+            q);
     return cp;
 }
 

@@ -113,7 +113,7 @@ class FlowSolver {
     void compute_primitives();
     void compute_boundary_ghosts();
     void compute_gradients();
-    void compute_residual();   // residual_ of the owned cells (spatial + unsteady terms)
+    void compute_residual(); // residual_ of the owned cells (spatial + unsteady terms)
     void compute_spectral_radii();
     BoundaryKind boundary_of(Index marker) const;
     double grid_speed(Index face) const;
@@ -135,9 +135,9 @@ class FlowSolver {
     double reference_residual_ = -1.0, first_residual_ = -1.0;
 
     // ALE / dual time
-    std::vector<Vec3> positions_;             // node positions of the current geometry
-    std::vector<double> face_grid_flux_;      // W_f, m^3/s along the area vector
-    std::vector<double> swept_previous_;      // dV_f of the previous step
+    std::vector<Vec3> positions_;        // node positions of the current geometry
+    std::vector<double> face_grid_flux_; // W_f, m^3/s along the area vector
+    std::vector<double> swept_previous_; // dV_f of the previous step
     std::vector<double> volume_n_, volume_nm1_, state_n_, state_nm1_;
     double time_step_ = 0.0;
     long long physical_step_ = 0;

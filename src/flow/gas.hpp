@@ -28,7 +28,8 @@ inline double sound_speed(const Primitive& q, const GasModel& gas) {
     return std::sqrt(gas.gamma * q.pressure / q.density);
 }
 inline double total_enthalpy(const Primitive& q, const GasModel& gas) {
-    return gas.gamma / (gas.gamma - 1.0) * q.pressure / q.density + 0.5 * dot(q.velocity, q.velocity);
+    return gas.gamma / (gas.gamma - 1.0) * q.pressure / q.density +
+           0.5 * dot(q.velocity, q.velocity);
 }
 inline FlowVector conservative(const Primitive& q, const GasModel& gas) {
     const double kinetic = 0.5 * q.density * dot(q.velocity, q.velocity);
@@ -43,6 +44,8 @@ inline Primitive primitive(const double* u, const GasModel& gas) {
     q.pressure = (gas.gamma - 1.0) * (u[4] - 0.5 * u[0] * dot(q.velocity, q.velocity));
     return q;
 }
-inline Primitive primitive(const FlowVector& u, const GasModel& gas) { return primitive(u.data(), gas); }
+inline Primitive primitive(const FlowVector& u, const GasModel& gas) {
+    return primitive(u.data(), gas);
+}
 
 } // namespace spinflex

@@ -37,8 +37,9 @@ namespace {
 // Calls visit(offset d, values) for every stencil member of cell c: the node
 // neighbours, then the ghost states of the cell's boundary faces.
 template <class Visit>
-void for_each_neighbour(const Mesh& mesh, const GradientStencil& stencil, Index c, const std::vector<double>& q,
-                        const std::vector<double>& ghosts, Visit&& visit) {
+void for_each_neighbour(const Mesh& mesh, const GradientStencil& stencil, Index c,
+                        const std::vector<double>& q, const std::vector<double>& ghosts,
+                        Visit&& visit) {
     const Vec3& x = mesh.cell_centroid[c];
     for (Index k = stencil.offsets[c]; k < stencil.offsets[c + 1]; ++k) {
         const Index other = stencil.cells[k];
@@ -66,16 +67,18 @@ std::vector<double> least_squares_matrices(const Mesh& mesh, const GradientStenc
         Eigen::Matrix3d Minv;
         bool invertible = false;
         double determinant = 0.0;
-        M.computeInverseAndDetWithCheck(Minv, determinant, invertible, 1e-12 * std::pow(M.trace() / 3.0, 3));
+        M.computeInverseAndDetWithCheck(Minv, determinant, invertible,
+                                        1e-12 * std::pow(M.trace() / 3.0, 3));
         if (!invertible || !Minv.allFinite()) Minv.setZero();
-        for (int k = 0; k < 9; ++k) inverse[std::size_t(c) * 9 + k] = Minv.data()[k];
+        for (int k = 0; k < 9; ++k)
+            inverse[std::size_t(c) * 9 + k] = Minv.data()[k];
     }
     return inverse;
 }
 
-void least_squares_gradients(const Mesh& mesh, const GradientStencil& stencil, const std::vector<double>& inverse,
-                             const std::vector<double>& q, const std::vector<double>& ghosts,
-                             std::vector<double>& gradients) {
+void least_squares_gradients(const Mesh& mesh, const GradientStencil& stencil,
+                             const std::vector<double>& inverse, const std::vector<double>& q,
+                             const std::vector<double>& ghosts, std::vector<double>& gradients) {
     gradients.assign(std::size_t(mesh.cell_count()) * 15, 0.0);
     for (Index c = 0; c < mesh.owned_cell_count; ++c) {
         double b[5][3] = {};
@@ -90,12 +93,14 @@ void least_squares_gradients(const Mesh& mesh, const GradientStencil& stencil, c
         const double* m = &inverse[std::size_t(c) * 9]; // column-major 3x3
         for (int k = 0; k < 5; ++k)
             for (int i = 0; i < 3; ++i)
-                gradients[std::size_t(c) * 15 + 3 * k + i] = m[i] * b[k][0] + m[3 + i] * b[k][1] + m[6 + i] * b[k][2];
+                gradients[std::size_t(c) * 15 + 3 * k + i] =
+                    m[i] * b[k][0] + m[3 + i] * b[k][1] + m[6 + i] * b[k][2];
     }
 }
 
-void limit_gradients(const Mesh& mesh, const GradientStencil& stencil, Limiter limiter, double K, const double* reference,
-                     const std::vector<double>& q, const std::vector<double>& ghosts, std::vector<double>& gradients,
+void limit_gradients(const Mesh& mesh, const GradientStencil& stencil, Limiter limiter, double K,
+                     const double* reference, const std::vector<double>& q,
+                     const std::vector<double>& ghosts, std::vector<double>& gradients,
                      std::vector<double>* frozen, bool use_frozen) {
     if (limiter == Limiter::none) return;
     if (frozen && frozen->size() != std::size_t(mesh.owned_cell_count) * 5)
@@ -104,14 +109,17 @@ void limit_gradients(const Mesh& mesh, const GradientStencil& stencil, Limiter l
         double* g = &gradients[std::size_t(c) * 15];
         if (use_frozen && frozen) {
             for (int k = 0; k < 5; ++k)
-                for (int i = 0; i < 3; ++i) g[3 * k + i] *= (*frozen)[std::size_t(c) * 5 + k];
+                for (int i = 0; i < 3; ++i)
+                    g[3 * k + i] *= (*frozen)[std::size_t(c) * 5 + k];
             continue;
         }
         const double* qc = &q[std::size_t(c) * 5];
         double low[5], high[5];
-        for (int k = 0; k < 5; ++k) low[k] = high[k] = qc[k];
+        for (int k = 0; k < 5; ++k)
+            low[k] = high[k] = qc[k];
         for_each_neighbour(mesh, stencil, c, q, ghosts, [&](const Vec3&, const double* qn) {
-            for (int k = 0; k < 5; ++k) low[k] = std::min(low[k], qn[k]), high[k] = std::max(high[k], qn[k]);
+            for (int k = 0; k < 5; ++k)
+                low[k] = std::min(low[k], qn[k]), high[k] = std::max(high[k], qn[k]);
         });
         const double h = std::cbrt(mesh.cell_volume[c]);
         const double kh3 = std::pow(K * h, 3);
@@ -131,10 +139,13 @@ void limit_gradients(const Mesh& mesh, const GradientStencil& stencil, Limiter l
                     const double den = d1 * d1 + 2.0 * d2 * d2 + d1 * d2 + epsilon2;
                     phi = num / (den * d2);
                 }
-                if (std::isfinite(phi)) factor = std::min(factor, std::max(phi, 0.0));
-                else factor = 0.0;
+                if (std::isfinite(phi))
+                    factor = std::min(factor, std::max(phi, 0.0));
+                else
+                    factor = 0.0;
             }
-            for (int i = 0; i < 3; ++i) g[3 * k + i] *= factor;
+            for (int i = 0; i < 3; ++i)
+                g[3 * k + i] *= factor;
             if (frozen) (*frozen)[std::size_t(c) * 5 + k] = factor;
         }
     }

@@ -29,13 +29,16 @@ std::vector<double> least_squares_matrices(const Mesh& mesh, const GradientStenc
 // gradients: 15 doubles per cell (variable-major: d/dx, d/dy, d/dz of each variable).
 void least_squares_gradients(const Mesh& mesh, const GradientStencil& stencil,
                              const std::vector<double>& inverse_matrices,
-                             const std::vector<double>& primitives, const std::vector<double>& boundary_ghosts,
+                             const std::vector<double>& primitives,
+                             const std::vector<double>& boundary_ghosts,
                              std::vector<double>& gradients);
 
 // Limits the gradients of the owned cells in place. epsilon_squared_scale: (K h)^3
 // times the squared reference value of each variable (Venkatakrishnan).
-void limit_gradients(const Mesh& mesh, const GradientStencil& stencil, Limiter limiter, double venkatakrishnan_k, const double* reference_values,
-                     const std::vector<double>& primitives, const std::vector<double>& boundary_ghosts,
-                     std::vector<double>& gradients, std::vector<double>* frozen_factors, bool use_frozen);
+void limit_gradients(const Mesh& mesh, const GradientStencil& stencil, Limiter limiter,
+                     double venkatakrishnan_k, const double* reference_values,
+                     const std::vector<double>& primitives,
+                     const std::vector<double>& boundary_ghosts, std::vector<double>& gradients,
+                     std::vector<double>* frozen_factors, bool use_frozen);
 
 } // namespace spinflex

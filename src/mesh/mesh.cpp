@@ -248,7 +248,8 @@ template <class Triangle> void for_each_triangle(const Vec3* x, int count, Trian
         return;
     }
     const Vec3 centre = (x[0] + x[1] + x[2] + x[3]) * 0.25;
-    for (int i = 0; i < 4; ++i) triangle(centre, x[i], x[(i + 1) % 4]);
+    for (int i = 0; i < 4; ++i)
+        triangle(centre, x[i], x[(i + 1) % 4]);
 }
 
 } // namespace
@@ -261,7 +262,8 @@ void compute_geometry(Mesh& mesh) {
     for (Index f = 0; f < faces; ++f) {
         const auto face = mesh.nodes_of_face(f);
         Vec3 x[4];
-        for (std::size_t i = 0; i < face.size(); ++i) x[i] = mesh.nodes[face[i]];
+        for (std::size_t i = 0; i < face.size(); ++i)
+            x[i] = mesh.nodes[face[i]];
         Vec3 area, weighted;
         double total = 0.0;
         for_each_triangle(x, int(face.size()), [&](const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -282,18 +284,22 @@ void compute_geometry(Mesh& mesh) {
     for (Index c = 0; c < cells; ++c) {
         const auto nodes = mesh.nodes_of_cell(c);
         Vec3 reference;
-        for (Index node : nodes) reference += mesh.nodes[node];
+        for (Index node : nodes)
+            reference += mesh.nodes[node];
         reference *= 1.0 / double(nodes.size());
         double volume = 0.0;
         Vec3 moment;
         for (const LocalFace& local : local_faces(mesh.cell_types[c])) {
             Vec3 x[4];
-            for (int i = 0; i < local.node_count; ++i) x[i] = mesh.nodes[nodes[local.nodes[i]]];
-            for_each_triangle(x, local.node_count, [&](const Vec3& a, const Vec3& b, const Vec3& d) {
-                const double v = dot(cross(b - a, d - a), (a + b + d) * (1.0 / 3.0) - reference) / 6.0;
-                volume += v;
-                moment += (reference + a + b + d) * (0.25 * v);
-            });
+            for (int i = 0; i < local.node_count; ++i)
+                x[i] = mesh.nodes[nodes[local.nodes[i]]];
+            for_each_triangle(
+                x, local.node_count, [&](const Vec3& a, const Vec3& b, const Vec3& d) {
+                    const double v =
+                        dot(cross(b - a, d - a), (a + b + d) * (1.0 / 3.0) - reference) / 6.0;
+                    volume += v;
+                    moment += (reference + a + b + d) * (0.25 * v);
+                });
         }
         mesh.cell_volume[c] = volume;
         mesh.cell_centroid[c] = volume != 0.0 ? moment * (1.0 / volume) : reference;

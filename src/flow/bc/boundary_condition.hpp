@@ -27,11 +27,12 @@ Primitive supersonic_inflow_ghost(const Primitive& freestream);
 Primitive supersonic_outflow_ghost(const Primitive& interior);
 
 // The ghost state of any kind.
-Primitive ghost_state(BoundaryKind kind, const Primitive& interior, const Primitive& freestream, const Vec3& normal,
-                      double grid_speed, const GasModel& gas);
+Primitive ghost_state(BoundaryKind kind, const Primitive& interior, const Primitive& freestream,
+                      const Vec3& normal, double grid_speed, const GasModel& gas);
 // The flux through a boundary face per unit area (face_state: the reconstructed interior
 // state at the face).
-FlowVector boundary_flux(BoundaryKind kind, const Primitive& face_state, const Primitive& freestream,
-                         const Vec3& normal, double grid_speed, NumericalFlux flux, const GasModel& gas);
+FlowVector boundary_flux(BoundaryKind kind, const Primitive& face_state,
+                         const Primitive& freestream, const Vec3& normal, double grid_speed,
+                         NumericalFlux flux, const GasModel& gas);
 
 } // namespace spinflex

@@ -8,8 +8,8 @@
 
 namespace spinflex {
 
-Primitive farfield_ghost(const Primitive& interior, const Primitive& freestream, const Vec3& n, double grid_speed,
-                         const GasModel& gas) {
+Primitive farfield_ghost(const Primitive& interior, const Primitive& freestream, const Vec3& n,
+                         double grid_speed, const GasModel& gas) {
     const double g = gas.gamma;
     const double ci = sound_speed(interior, gas), cf = sound_speed(freestream, gas);
     const double vi = dot(interior.velocity, n) - grid_speed;

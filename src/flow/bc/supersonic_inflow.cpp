@@ -3,6 +3,8 @@
 
 namespace spinflex {
 
-Primitive supersonic_inflow_ghost(const Primitive& freestream) { return freestream; }
+Primitive supersonic_inflow_ghost(const Primitive& freestream) {
+    return freestream;
+}
 
 } // namespace spinflex

@@ -3,6 +3,8 @@
 
 namespace spinflex {
 
-Primitive supersonic_outflow_ghost(const Primitive& interior) { return interior; }
+Primitive supersonic_outflow_ghost(const Primitive& interior) {
+    return interior;
+}
 
 } // namespace spinflex

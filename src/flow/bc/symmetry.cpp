@@ -4,8 +4,12 @@
 
 namespace spinflex {
 
-Primitive symmetry_ghost(const Primitive& interior, const Vec3& n) { return slip_wall_ghost(interior, n, 0.0); }
+Primitive symmetry_ghost(const Primitive& interior, const Vec3& n) {
+    return slip_wall_ghost(interior, n, 0.0);
+}
 
-FlowVector symmetry_flux(const Primitive& interior, const Vec3& n) { return slip_wall_flux(interior, n, 0.0); }
+FlowVector symmetry_flux(const Primitive& interior, const Vec3& n) {
+    return slip_wall_flux(interior, n, 0.0);
+}
 
 } // namespace spinflex

@@ -11,18 +11,20 @@
 
 namespace spinflex {
 
-using NumericalFlux = FlowVector (*)(const Primitive& left, const Primitive& right, const Vec3& normal,
-                                     double grid_speed, const GasModel& gas);
+using NumericalFlux = FlowVector (*)(const Primitive& left, const Primitive& right,
+                                     const Vec3& normal, double grid_speed, const GasModel& gas);
 
-FlowVector roe_flux(const Primitive& left, const Primitive& right, const Vec3& normal, double grid_speed,
-                    const GasModel& gas);
-FlowVector ausm_plus_flux(const Primitive& left, const Primitive& right, const Vec3& normal, double grid_speed,
-                          const GasModel& gas);
-FlowVector rusanov_flux(const Primitive& left, const Primitive& right, const Vec3& normal, double grid_speed,
-                        const GasModel& gas);
+FlowVector roe_flux(const Primitive& left, const Primitive& right, const Vec3& normal,
+                    double grid_speed, const GasModel& gas);
+FlowVector ausm_plus_flux(const Primitive& left, const Primitive& right, const Vec3& normal,
+                          double grid_speed, const GasModel& gas);
+FlowVector rusanov_flux(const Primitive& left, const Primitive& right, const Vec3& normal,
+                        double grid_speed, const GasModel& gas);
 
-// The exact ALE flux of one state: [rho V_r, rho u V_r + p n, rho E V_r + p u.n], V_r = u.n - grid_speed.
-FlowVector physical_flux(const Primitive& state, const Vec3& normal, double grid_speed, const GasModel& gas);
+// The exact ALE flux of one state: [rho V_r, rho u V_r + p n, rho E V_r + p u.n], V_r = u.n -
+// grid_speed.
+FlowVector physical_flux(const Primitive& state, const Vec3& normal, double grid_speed,
+                         const GasModel& gas);
 
 // By name ("roe", "ausm_plus", "rusanov"); throws with the list of valid names.
 NumericalFlux numerical_flux(const std::string& name);

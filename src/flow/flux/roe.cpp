@@ -20,7 +20,8 @@ double fixed_speed(double lambda, double delta) {
 
 } // namespace
 
-FlowVector roe_flux(const Primitive& L, const Primitive& R, const Vec3& n, double grid_speed, const GasModel& gas) {
+FlowVector roe_flux(const Primitive& L, const Primitive& R, const Vec3& n, double grid_speed,
+                    const GasModel& gas) {
     const FlowVector fl = physical_flux(L, n, grid_speed, gas);
     const FlowVector fr = physical_flux(R, n, grid_speed, gas);
     const double sl = std::sqrt(L.density), sr = std::sqrt(R.density);
@@ -36,7 +37,8 @@ FlowVector roe_flux(const Primitive& L, const Primitive& R, const Vec3& n, doubl
     const Vec3 du = R.velocity - L.velocity;
     const double dV = dot(du, n);
     const double delta = entropy_fix * (std::abs(Vr) + c);
-    const double l1 = fixed_speed(Vr - c, delta), l234 = fixed_speed(Vr, delta), l5 = fixed_speed(Vr + c, delta);
+    const double l1 = fixed_speed(Vr - c, delta), l234 = fixed_speed(Vr, delta),
+                 l5 = fixed_speed(Vr + c, delta);
 
     const double a1 = l1 * (dp - rho * c * dV) / (2.0 * c * c);
     const double a5 = l5 * (dp + rho * c * dV) / (2.0 * c * c);
@@ -47,9 +49,11 @@ FlowVector roe_flux(const Primitive& L, const Primitive& R, const Vec3& n, doubl
     dissipation[0] = a1 + a2 + a5;
     const Vec3 momentum = (u - n * c) * a1 + u * a2 + tangential * a3 + (u + n * c) * a5;
     dissipation[1] = momentum.x, dissipation[2] = momentum.y, dissipation[3] = momentum.z;
-    dissipation[4] = a1 * (H - c * V) + a2 * 0.5 * q2 + a3 * (dot(u, du) - V * dV) + a5 * (H + c * V);
+    dissipation[4] =
+        a1 * (H - c * V) + a2 * 0.5 * q2 + a3 * (dot(u, du) - V * dV) + a5 * (H + c * V);
     FlowVector flux;
-    for (int k = 0; k < flow_variables; ++k) flux[k] = 0.5 * (fl[k] + fr[k] - dissipation[k]);
+    for (int k = 0; k < flow_variables; ++k)
+        flux[k] = 0.5 * (fl[k] + fr[k] - dissipation[k]);
     return flux;
 }
 
