@@ -5,7 +5,7 @@
 #include "core/constants.hpp"
 #include "flow/flow_solver.hpp"
 
-#include <sys/resource.h>
+#include "bench_support.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -14,14 +14,6 @@
 #include <string>
 
 using namespace spinflex;
-
-namespace {
-double rss_mb() {
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    return usage.ru_maxrss / 1024.0;
-}
-} // namespace
 
 int main(int argc, char** argv) {
     MpiSession mpi(argc, argv);
@@ -43,7 +35,7 @@ int main(int argc, char** argv) {
     }
     try {
         DistributedMesh mesh = distribute_mesh(world, argv[1]);
-        const double before = world.max(rss_mb());
+        const double before = world.max(bench::peak_rss_mb());
         FlowSettings settings;
         const double p = 35600.0, T = 236.15, alpha = 2.07 * constants::pi / 180;
         const double rho = p / (settings.gas.gas_constant_J_per_kgK * T);
@@ -56,7 +48,7 @@ int main(int argc, char** argv) {
                                {"symmetry", BoundaryKind::symmetry}};
         FlowSolver solver(world, mesh, settings);
         solver.iterate(1.0); // warm-up (allocations)
-        const double after = world.max(rss_mb());
+        const double after = world.max(bench::peak_rss_mb());
         world.barrier();
         const auto start = std::chrono::steady_clock::now();
         for (int k = 0; k < iterations; ++k)

@@ -7,7 +7,7 @@
 #include "parallel/communicator.hpp"
 #include "partition/distributed_mesh.hpp"
 
-#include <sys/resource.h>
+#include "bench_support.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -20,11 +20,6 @@ using Clock = std::chrono::steady_clock;
 namespace {
 double seconds_since(Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
-}
-double peak_rss_mb() {
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    return usage.ru_maxrss / 1024.0;
 }
 } // namespace
 
@@ -60,7 +55,7 @@ int main(int argc, char** argv) {
             std::printf("read %.3f s + build %.3f s = %.3f s (best of %d); mesh data %.0f "
                         "bytes/cell; peak RSS %.0f MB\n",
                         best_read, best_build, best_read + best_build, repeat,
-                        double(mesh.memory_bytes()) / mesh.cell_count(), peak_rss_mb());
+                        double(mesh.memory_bytes()) / mesh.cell_count(), bench::peak_rss_mb());
             for (int parts : {2, 8, 32}) {
                 PartitionReport report;
                 partition_cells(mesh, parts, &report);
