@@ -4,6 +4,7 @@
 #include "mesh/readers/mesh_reader.hpp"
 
 #include <algorithm>
+#include <numeric>
 #include <unordered_map>
 
 namespace spinflex {
@@ -79,8 +80,89 @@ std::vector<PartData> split_mesh(const Mesh& mesh, const std::vector<int>& cell_
     return result;
 }
 
-DistributedMesh make_distributed_mesh(const Communicator& communicator, const PartData& part,
+namespace {
+
+// Reverse Cuthill-McKee order of the owned cells over their face graph: neighbouring
+// cells get close indices, so the face loops and the Gauss-Seidel sweeps stay in cache.
+std::vector<Index> locality_order(const Mesh& mesh) {
+    const Index owned = mesh.owned_cell_count;
+    std::vector<std::vector<Index>> neighbours(owned);
+    for (Index f = 0; f < mesh.interior_face_count; ++f) {
+        const Index a = mesh.face_owner[f], b = mesh.face_neighbour[f];
+        if (a < owned && b < owned) neighbours[a].push_back(b), neighbours[b].push_back(a);
+    }
+    std::vector<Index> order;
+    order.reserve(owned);
+    std::vector<char> seen(owned, 0);
+    std::vector<Index> by_degree(owned);
+    std::iota(by_degree.begin(), by_degree.end(), 0);
+    std::stable_sort(by_degree.begin(), by_degree.end(),
+                     [&](Index a, Index b) { return neighbours[a].size() < neighbours[b].size(); });
+    for (Index start : by_degree) { // one breadth-first pass per connected piece
+        if (seen[start]) continue;
+        std::size_t head = order.size();
+        order.push_back(start);
+        seen[start] = 1;
+        while (head < order.size()) {
+            const Index c = order[head++];
+            std::vector<Index> next;
+            for (Index n : neighbours[c])
+                if (!seen[n]) seen[n] = 1, next.push_back(n);
+            std::stable_sort(next.begin(), next.end(),
+                             [&](Index a, Index b) { return neighbours[a].size() < neighbours[b].size(); });
+            order.insert(order.end(), next.begin(), next.end());
+        }
+    }
+    std::reverse(order.begin(), order.end());
+    return order;
+}
+
+// The part with its owned cells in the given order and its nodes in order of first use.
+PartData reordered(const PartData& part, const std::vector<Index>& order) {
+    PartData result = part;
+    result.cell_global_ids.clear();
+    result.cell_owners.clear();
+    result.cell_types.clear();
+    result.cell_node_offsets.assign(1, 0);
+    result.cell_nodes.clear();
+    auto append = [&](std::size_t c) {
+        result.cell_global_ids.push_back(part.cell_global_ids[c]);
+        result.cell_owners.push_back(part.cell_owners[c]);
+        result.cell_types.push_back(part.cell_types[c]);
+        for (std::int32_t k = part.cell_node_offsets[c]; k < part.cell_node_offsets[c + 1]; ++k)
+            result.cell_nodes.push_back(part.cell_nodes[k]);
+        result.cell_node_offsets.push_back(std::int32_t(result.cell_nodes.size()));
+    };
+    for (Index c : order) append(std::size_t(c));
+    for (std::size_t c = std::size_t(part.owned_cell_count); c < part.cell_global_ids.size(); ++c) append(c);
+    std::unordered_map<std::int64_t, std::size_t> position;
+    for (std::size_t n = 0; n < part.node_global_ids.size(); ++n) position.emplace(part.node_global_ids[n], n);
+    std::vector<char> placed(part.node_global_ids.size(), 0);
+    result.node_global_ids.clear();
+    result.node_owners.clear();
+    result.node_coordinates.clear();
+    for (std::int64_t id : result.cell_nodes) {
+        const std::size_t n = position.at(id);
+        if (placed[n]) continue;
+        placed[n] = 1;
+        result.node_global_ids.push_back(id);
+        result.node_owners.push_back(part.node_owners[n]);
+        result.node_coordinates.insert(result.node_coordinates.end(), part.node_coordinates.begin() + 3 * n,
+                                       part.node_coordinates.begin() + 3 * n + 3);
+    }
+    return result;
+}
+
+} // namespace
+
+DistributedMesh make_distributed_mesh(const Communicator& communicator, const PartData& given,
                                       const std::string& source) {
+    // First build in the part's order to find the locality order, then build for real.
+    const DistributedMesh first = build_local_mesh(communicator, given, source);
+    return build_local_mesh(communicator, reordered(given, locality_order(first.mesh)), source);
+}
+
+DistributedMesh build_local_mesh(const Communicator& communicator, const PartData& part, const std::string& source) {
     DistributedMesh result;
     result.rank = communicator.rank();
     result.ranks = communicator.size();

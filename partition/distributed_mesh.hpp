@@ -54,8 +54,13 @@ struct DistributedMesh {
     int rank = 0, ranks = 1;
 };
 
+// Builds the rank's mesh from its part, owned cells renumbered in reverse Cuthill-McKee
+// order (locality of the face loops and sweeps) and nodes in order of first use.
 DistributedMesh make_distributed_mesh(const Communicator& communicator, const PartData& part,
                                       const std::string& source_name);
+// The same in the part's own order (no renumbering).
+DistributedMesh build_local_mesh(const Communicator& communicator, const PartData& part,
+                                 const std::string& source_name);
 
 // Rank 0 reads the mesh and partitions it with METIS; every rank receives its part.
 // Collective; an input error on rank 0 is raised on every rank as CollectiveError.
