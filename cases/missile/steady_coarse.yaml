@@ -21,7 +21,7 @@ boundaries:
   farfield: farfield
 time:
   mode: steady
-  cfl: 20
+  cfl: 10                  # 20 diverged on one of the (non-reproducible) Gmsh meshes
   cfl_start: 1
   cfl_ramp_iterations: 200
   max_iterations: 2000
