@@ -82,5 +82,5 @@ Mesh.MeshSizeExtendFromBoundary = 0;
 Mesh.MeshSizeFromPoints = 0;
 Mesh.MeshSizeFromCurvature = 0;
 Mesh.Algorithm = 6;
-Mesh.Algorithm3D = 10;
+Mesh.Algorithm3D = 1; // Delaunay: bit-reproducible meshes (HXT is multithreaded and is not)
 Mesh.Optimize = 1;

@@ -114,7 +114,7 @@ Physical Surface("wall_tail_fins") = {tail[]};
 Physical Surface("farfield") = {far[]};
 
 // --- mesh size: fine on the fins, finer on the nose, growing towards the far field
-scale = (level == 1) ? 1.0 : ((level == 2) ? 0.57 : 0.40);
+scale = (level == 1) ? 1.1 : ((level == 2) ? 0.63 : 0.44);
 Field[1] = Distance;
 Field[1].SurfacesList = {wall[]};
 Field[2] = Threshold;
@@ -138,5 +138,5 @@ Mesh.MeshSizeExtendFromBoundary = 0;
 Mesh.MeshSizeFromPoints = 0;
 Mesh.MeshSizeFromCurvature = 0;
 Mesh.Algorithm = 6;
-Mesh.Algorithm3D = 10;
+Mesh.Algorithm3D = 1; // Delaunay: bit-reproducible meshes (HXT is multithreaded and is not)
 Mesh.Optimize = 1;
