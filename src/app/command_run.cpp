@@ -23,6 +23,7 @@ struct RunConfig {
     std::string mesh, partition_file, output_directory, name, restart;
     int progress_every = 10, checkpoint_every = 200;
     bool flow = false;
+    YAML::Node document; // the whole file, for the flow sections
 };
 
 RunConfig read_run_config(const std::string& path) {
@@ -30,6 +31,7 @@ RunConfig read_run_config(const std::string& path) {
     root.allow_only({"case", "mesh", "output", "restart", "gas", "freestream", "numerics",
                      "boundaries", "time", "motion", "forces", "structure"});
     RunConfig config;
+    config.document = root.node();
     config.name = root.text("case", std::filesystem::path(path).stem().string());
     const ConfigSection mesh = root.section("mesh");
     mesh.allow_only({"file", "partition_file"});
@@ -80,7 +82,7 @@ int run(const std::string& config_path) {
                 "[%7.2f s] read %s (%lld cells), partitioned: edge cut %lld, imbalance %.3f\n",
                 elapsed(), config.mesh.c_str(), (long long)distributed.global_cell_count,
                 report.edge_cut, report.load_imbalance);
-        return run_flow(world, distributed, ConfigSection::load(config_path),
+        return run_flow(world, distributed, ConfigSection(config.document, config_path, ""),
                         {config.name, config.output_directory, config.restart,
                          config.progress_every, config.checkpoint_every});
     }

@@ -150,22 +150,17 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
             last_good = solver.state();
             try {
                 residual = solver.iterate(time.cfl_at(int(iteration)));
+                // A residual 4 orders above its start is a divergence even while density
+                // and pressure stay positive (the bounded corrections only slow it down).
+                if (residual.relative > 1e4)
+                    throw FlowDivergence("the flow diverged: the residual grew 4 orders above its "
+                                         "start at iteration " +
+                                             std::to_string(iteration) + " (lower the CFL number)",
+                                         -1, {});
             } catch (const FlowDivergence& error) {
                 on_divergence(error, iteration);
             }
             completed = iteration + 1;
-            // A residual 4 orders above its start is a divergence even while density and
-            // pressure stay positive (the bounded corrections only slow the growth down).
-            if (residual.relative > 1e4) {
-                solver.state() = last_good;
-                write_checkpoint(world, mesh, checkpoint_path, checkpoint_fields(solver, false),
-                                 {iteration, 0.0, solver.residual_reference()});
-                throw CollectiveError(
-                    "the flow diverged: the residual grew 4 orders above its start at iteration " +
-                    std::to_string(iteration) +
-                    " (lower the CFL number); the state of that iteration is in " +
-                    checkpoint_path);
-            }
             const Coefficients c = record(iteration, 0.0, residual, 0);
             const bool done = residual.relative < target;
             if (iteration % paths.progress_every == 0 || done) {

@@ -35,7 +35,7 @@ FlowSolver::FlowSolver(const Communicator& communicator, DistributedMesh& distri
     positions_ = mesh.nodes;
     face_grid_flux_.assign(mesh.face_count(), 0.0);
     swept_previous_.assign(mesh.face_count(), 0.0);
-    volume_n_ = mesh.cell_volume;
+    volume_at_positions_ = volume_n_ = mesh.cell_volume;
     update_geometry_caches();
     set_uniform(inf);
 }
@@ -211,17 +211,24 @@ ResidualReport FlowSolver::measure() {
     return report;
 }
 
-ResidualReport FlowSolver::iterate(double cfl) {
-    const Mesh& mesh = distributed_.mesh;
+// Everything an iteration needs before its update: halo states, primitives, boundary
+// states, limited gradients, residual, spectral radii, and the residual norm.
+ResidualReport FlowSolver::evaluate_residual(bool second_order) {
     exchange_state();
     compute_primitives();
     compute_boundary_ghosts();
-    second_order_ = settings_.order == 2 && iterations_ >= settings_.first_order_iterations;
-    ++iterations_;
+    second_order_ = second_order;
     if (second_order_) compute_gradients();
     compute_residual();
     compute_spectral_radii();
-    const ResidualReport report = measure();
+    return measure();
+}
+
+ResidualReport FlowSolver::iterate(double cfl) {
+    const Mesh& mesh = distributed_.mesh;
+    const ResidualReport report =
+        evaluate_residual(settings_.order == 2 && iterations_ >= settings_.first_order_iterations);
+    ++iterations_;
 
     const Index owned = mesh.owned_cell_count;
     const double omega = settings_.lusgs_relaxation;
@@ -314,14 +321,7 @@ void FlowSolver::limit_correction(const double* u, double* du) const {
 
 ResidualReport FlowSolver::explicit_step(double cfl) {
     const Mesh& mesh = distributed_.mesh;
-    exchange_state();
-    compute_primitives();
-    compute_boundary_ghosts();
-    second_order_ = settings_.order == 2;
-    if (second_order_) compute_gradients();
-    compute_residual();
-    compute_spectral_radii();
-    const ResidualReport report = measure();
+    const ResidualReport report = evaluate_residual(settings_.order == 2);
     for (Index i = 0; i < mesh.owned_cell_count; ++i) {
         double sum = 0.0;
         for (Index f : mesh.faces_of_cell(i))
@@ -372,22 +372,17 @@ void FlowSolver::begin_physical_step(double dt) {
     state_nm1_ = state_n_;
     state_n_ = state_;
     volume_nm1_ = volume_n_;
-    volume_n_.assign(mesh.cell_volume.begin(), mesh.cell_volume.end());
+    volume_n_ = volume_at_positions_; // V^n: the geometry of the previous step's nodes
     bool moved = false;
     for (Index n = 0; n < mesh.node_count() && !moved; ++n)
         moved = mesh.nodes[n].x != positions_[n].x || mesh.nodes[n].y != positions_[n].y ||
                 mesh.nodes[n].z != positions_[n].z;
     std::vector<double> swept(mesh.face_count(), 0.0);
     if (moved) {
-        // volume_n_ must be the volume at the old positions: recompute from them.
-        std::vector<Vec3> current = mesh.nodes;
-        mesh.nodes = positions_;
-        compute_geometry(mesh);
-        volume_n_.assign(mesh.cell_volume.begin(), mesh.cell_volume.end());
-        mesh.nodes = current;
-        compute_geometry(mesh);
+        compute_geometry(mesh); // the caller may have moved the nodes only
         swept = swept_volumes(mesh, positions_, mesh.nodes);
         positions_ = mesh.nodes;
+        volume_at_positions_ = mesh.cell_volume;
         update_geometry_caches();
     }
     const bool bdf2 = physical_step_ > 0;

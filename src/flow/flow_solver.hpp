@@ -118,6 +118,7 @@ class FlowSolver {
     BoundaryKind boundary_of(Index marker) const;
     double grid_speed(Index face) const;
     ResidualReport measure();
+    ResidualReport evaluate_residual(bool second_order);
     void limit_correction(const double* state, double* correction) const;
 
     const Communicator& communicator_;
@@ -135,9 +136,10 @@ class FlowSolver {
     double reference_residual_ = -1.0, first_residual_ = -1.0;
 
     // ALE / dual time
-    std::vector<Vec3> positions_;        // node positions of the current geometry
-    std::vector<double> face_grid_flux_; // W_f, m^3/s along the area vector
-    std::vector<double> swept_previous_; // dV_f of the previous step
+    std::vector<Vec3> positions_;             // node positions of the current geometry
+    std::vector<double> face_grid_flux_;      // W_f, m^3/s along the area vector
+    std::vector<double> swept_previous_;      // dV_f of the previous step
+    std::vector<double> volume_at_positions_; // cell volumes of the geometry at positions_
     std::vector<double> volume_n_, volume_nm1_, state_n_, state_nm1_;
     double time_step_ = 0.0;
     long long physical_step_ = 0;

@@ -46,11 +46,15 @@ std::unordered_set<GlobalIndex> global_set(const Communicator& c, const Mesh& me
     return {all.begin(), all.end()};
 }
 
+// C2 smoothstep: 0 at t <= 0, 1 at t >= 1, zero first and second derivatives at both ends.
+double smoothstep(double t) {
+    if (t <= 0.0) return 0.0;
+    if (t >= 1.0) return 1.0;
+    return t * t * t * (10.0 - 15.0 * t + 6.0 * t * t);
+}
+
 double smooth_blend_factor(double distance, double inner, double outer) {
-    if (distance <= inner) return 1.0;
-    if (distance >= outer) return 0.0;
-    const double t = (distance - inner) / (outer - inner);
-    return 1.0 - t * t * t * (10.0 - 15.0 * t + 6.0 * t * t); // C2 smoothstep
+    return 1.0 - smoothstep((distance - inner) / (outer - inner));
 }
 
 } // namespace
@@ -92,7 +96,7 @@ MeshMotion::MeshMotion(const Communicator& communicator, DistributedMesh& distri
         const double to_static = static_grid.nearest_distance(initial_[n]);
         const double to_wall = wall_distance_[n];
         const double t = to_static / (to_static + to_wall);
-        blend_[n] *= t >= 1.0 ? 1.0 : t * t * t * (10.0 - 15.0 * t + 6.0 * t * t);
+        blend_[n] *= smoothstep(t);
     }
     wall_distance_.clear();
 
