@@ -6,6 +6,7 @@ set -uo pipefail
 spinflex=$1
 meshes=$2
 work=$3
+rm -rf "$work" # results of an earlier run (histories are continued on restart)
 mkdir -p "$work"
 mpirun=(mpirun --oversubscribe --allow-run-as-root)
 passed=0
@@ -113,6 +114,38 @@ flow_case wedge_second 50 "$work/flow/restart_from.h5"
 check "wedge, 50 more after a restart" expect_exit 3 "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_second.yaml"
 check "restart continues bit for bit" h5diff "$work/flow/wedge_full_checkpoint.h5" "$work/flow/wedge_second_checkpoint.h5" /fields/state /fields/state
 check "the history has one row per iteration" test -s "$work/flow/wedge_full_history.h5"
+
+# Unsteady: the wedge mesh spinning (dual time, BDF2, Newton-Krylov sub-iterations);
+# from the steady wedge flow, 4 steps straight, and 2 steps then a restart for 2 more,
+# end in the same bits.
+spin_case() { # name steps [restart file]
+  cat > "$work/$1.yaml" <<YAML
+case: $1
+mesh:
+  file: $meshes/wedge.msh
+freestream: {mach: 2.5, pressure: 100000.0, temperature: 300.0}
+numerics: {flux: ausm_plus, order: 2, pseudo_time_solver: newton_krylov, krylov_iterations: 5}
+boundaries: {wall: slip_wall, inflow: supersonic_inflow, top: farfield, outflow: supersonic_outflow, symmetry: symmetry}
+time: {mode: unsteady, time_step: 2.0e-5, steps: $2, cfl: 100, max_subiterations: 4, subiteration_drop_orders: 3}
+motion: {type: spin, spin_rate: 5.0, centre_of_mass: [0.5, 0.0, 0.0]}
+output: {directory: $work/flow, progress_every: 1}
+YAML
+  if [ -n "${3:-}" ]; then printf 'restart:\n  file: %s\n' "$3" >> "$work/$1.yaml"; fi
+}
+spin_case spin_full 4 "$work/flow/wedge_full_checkpoint.h5"
+check "spinning wedge, 4 steps" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_full.yaml"
+check_output "prints sub-iterations and residual evaluations" "$work/out.txt" "step .* sub-iterations, .* residuals"
+spin_case spin_first 2 "$work/flow/wedge_full_checkpoint.h5"
+check "spinning wedge, 2 steps" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_first.yaml"
+cp "$work/flow/spin_first_checkpoint.h5" "$work/flow/spin_restart_from.h5"
+spin_case spin_second 4 "$work/flow/spin_restart_from.h5"
+check "spinning wedge, 2 more after a restart" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_second.yaml"
+check_output "restart continues at step 2" "$work/out.txt" "restarted from .*/step 2, t = 4e-05"
+check "unsteady restart continues bit for bit (U^n)" h5diff "$work/flow/spin_full_checkpoint.h5" "$work/flow/spin_second_checkpoint.h5" /fields/state /fields/state
+check "unsteady restart continues bit for bit (U^n-1)" h5diff "$work/flow/spin_full_checkpoint.h5" "$work/flow/spin_second_checkpoint.h5" /fields/state_n /fields/state_n
+sed -i 's/time_step: 2.0e-5/time_step: 3.0e-5/' "$work/spin_second.yaml"
+check "a restart with another time step is refused" expect_exit 1 "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_second.yaml"
+check_output "naming both steps" "$work/err.txt" "written with time step 2e-05 s, but this case has 3e-05 s"
 cat > "$work/bad_flow.yaml" <<YAML
 mesh: {file: $meshes/wedge.msh}
 freestream: {mach: 0.8, pressure: 100000.0, temperature: 300.0}

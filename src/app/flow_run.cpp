@@ -52,12 +52,11 @@ void write_fields(const Communicator& world, const DistributedMesh& mesh, const 
                    {{"pressure_coefficient", cp, 1}}, time);
 }
 
-std::vector<CellField> checkpoint_fields(FlowSolver& solver, bool unsteady) {
+// A steady checkpoint: the state, and the limiter (frozen or not) for an exact restart.
+std::vector<CellField> checkpoint_fields(FlowSolver& solver) {
     std::vector<CellField> fields{{"state", solver.state(), 5}};
-    if (unsteady && !solver.previous_state().empty()) {
-        fields.push_back({"state_n", solver.previous_state(), 5});
-        if (!solver.older_state().empty()) fields.push_back({"state_nm1", solver.older_state(), 5});
-    }
+    if (!solver.limiter_factors().empty())
+        fields.push_back({"limiter", solver.limiter_factors(), 5});
     return fields;
 }
 
@@ -87,23 +86,46 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
 
     long long first_iteration = 0;
     double physical_time = 0.0;
+    // An unsteady checkpoint: U^(n-1), restored once the mesh motion exists.
+    std::vector<double> restart_previous_state;
     if (!paths.restart_file.empty()) {
         CheckpointInfo info;
-        std::vector<std::string> names{"state"};
-        const auto fields = read_checkpoint(world, mesh, paths.restart_file, names, info);
+        auto fields = read_checkpoint(world, mesh, paths.restart_file,
+                                      {"state", "state_n?", "limiter?"}, info);
         solver.state() = fields.at("state");
+        solver.set_iteration_count(info.solver_iterations);
         const bool steady_checkpoint = info.time == 0.0;
-        if (time.unsteady && !steady_checkpoint)
-            throw CollectiveError(
-                "restart of unsteady runs from an unsteady checkpoint is not supported yet; an "
-                "unsteady run can start from a steady checkpoint (its initial flow)");
-        // An unsteady run starting from a steady solution begins at step 0.
-        first_iteration = time.unsteady ? 0 : info.step;
-        physical_time = time.unsteady ? 0.0 : info.time;
-        if (info.residual_reference > 0.0) solver.set_residual_reference(info.residual_reference);
+        if (!time.unsteady && !steady_checkpoint)
+            throw CollectiveError(paths.restart_file +
+                                  ": a checkpoint of an unsteady run cannot start a steady one");
+        if (time.unsteady && !steady_checkpoint) {
+            const double dt = info.time / double(info.step);
+            if (std::abs(dt - time.time_step_s) > 1e-9 * time.time_step_s) {
+                char message[160];
+                std::snprintf(message, sizeof message,
+                              ": written with time step %.6g s, but this case has %.6g s (BDF2 "
+                              "needs one constant step)",
+                              dt, time.time_step_s);
+                throw CollectiveError(paths.restart_file + message);
+            }
+            if (!fields.count("state_n"))
+                throw CollectiveError(paths.restart_file + ": no state_n field (previous time level)");
+            restart_previous_state = std::move(fields.at("state_n"));
+        }
+        if (!time.unsteady && fields.count("limiter"))
+            solver.set_limiter(std::move(fields.at("limiter")), info.limiter_frozen);
+        // An unsteady run from a steady solution begins at step 0; otherwise continue.
+        first_iteration = time.unsteady && steady_checkpoint ? 0 : info.step;
+        physical_time = time.unsteady && steady_checkpoint ? 0.0 : info.time;
+        if (info.residual_reference > 0.0 && !time.unsteady)
+            solver.set_residual_reference(info.residual_reference);
         log("[%8.2f s] restarted from %s at iteration/step %lld, t = %.6g s\n", elapsed(),
             paths.restart_file.c_str(), first_iteration, physical_time);
     }
+    auto checkpoint_info = [&](long long step, double t) {
+        return CheckpointInfo{step, t, solver.residual_reference(), solver.iteration_count(),
+                              solver.limiter_frozen()};
+    };
 
     std::unique_ptr<Hdf5File> history_file;
     std::unique_ptr<TimeHistory> history;
@@ -116,22 +138,24 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
         history = std::make_unique<TimeHistory>(
             *history_file, "/history",
             std::vector<std::string>{"iteration", "time", "residual", "relative", "subiterations",
+                                     "residual_evaluations",
                                      "cx", "cy", "cz", "cmx", "cmy", "cmz"});
     }
     auto record = [&](long long iteration, double t, const ResidualReport& residual,
-                      int subiterations) {
+                      int subiterations, int evaluations) {
         const Coefficients c = coefficients(solver, flow_case.forces);
         if (history)
             history->append(std::vector<double>{double(iteration), t, residual.density_rms,
-                                                residual.relative, double(subiterations), c.cx,
+                                                residual.relative, double(subiterations),
+                                                double(evaluations), c.cx,
                                                 c.cy, c.cz, c.cmx, c.cmy, c.cmz});
         return c;
     };
     std::vector<double> last_good = solver.state();
     auto on_divergence = [&](const FlowDivergence& error, long long iteration) {
         solver.state() = last_good;
-        write_checkpoint(world, mesh, checkpoint_path, checkpoint_fields(solver, time.unsteady),
-                         {iteration, physical_time, solver.residual_reference()});
+        write_checkpoint(world, mesh, checkpoint_path, checkpoint_fields(solver),
+                         checkpoint_info(iteration, 0.0));
         write_fields(world, mesh, solver, solution_path, physical_time);
         throw CollectiveError(std::string(error.what()) + "; the last good state is in " +
                               checkpoint_path);
@@ -149,7 +173,7 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
         for (; iteration < first_iteration + time.max_iterations; ++iteration) {
             last_good = solver.state();
             try {
-                residual = solver.iterate(time.cfl_at(int(iteration)));
+                residual = solver.iterate(time.cfl_at(int(iteration)), target);
                 // A residual 4 orders above its start is a divergence even while density
                 // and pressure stay positive (the bounded corrections only slow it down).
                 if (residual.relative > 1e4)
@@ -160,9 +184,9 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
             } catch (const FlowDivergence& error) {
                 on_divergence(error, iteration);
             }
-            completed = iteration + 1;
-            const Coefficients c = record(iteration, 0.0, residual, 0);
-            const bool done = residual.relative < target;
+            const bool done = residual.relative < target; // then the state was left as it is
+            completed = done ? iteration : iteration + 1;
+            const Coefficients c = record(iteration, 0.0, residual, 0, residual.residual_evaluations);
             if (iteration % paths.progress_every == 0 || done) {
                 const double per_iteration =
                     std::chrono::duration<double>(Clock::now() - last).count() /
@@ -179,13 +203,13 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
             }
             if (paths.checkpoint_every > 0 && iteration > 0 &&
                 iteration % paths.checkpoint_every == 0)
-                write_checkpoint(world, mesh, checkpoint_path, checkpoint_fields(solver, false),
-                                 {iteration + 1, 0.0, solver.residual_reference()});
+                write_checkpoint(world, mesh, checkpoint_path, checkpoint_fields(solver),
+                                 checkpoint_info(iteration + 1, 0.0));
             if (done) break;
         }
         // The checkpoint's step is the number of iterations done: a restart continues there.
-        write_checkpoint(world, mesh, checkpoint_path, checkpoint_fields(solver, false),
-                         {completed, 0.0, solver.residual_reference()});
+        write_checkpoint(world, mesh, checkpoint_path, checkpoint_fields(solver),
+                         checkpoint_info(completed, 0.0));
         write_fields(world, mesh, solver, solution_path, 0.0);
         const Coefficients c = coefficients(solver, flow_case.forces);
         const double x_cp =
@@ -203,6 +227,16 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
     }
 
     // Unsteady: dual time stepping, BDF2, prescribed rigid motion of the mesh.
+    const double dt = time.time_step_s;
+    long long steps_done = first_iteration;
+    // The checkpoint of the last completed step n (U^n, U^(n-1)), which a restart continues.
+    auto write_step_checkpoint = [&](const std::vector<double>& current,
+                                     const std::vector<double>& previous) {
+        std::vector<CellField> fields{{"state", current, 5}};
+        if (!previous.empty()) fields.push_back({"state_n", previous, 5});
+        write_checkpoint(world, mesh, checkpoint_path, fields,
+                         checkpoint_info(steps_done, double(steps_done) * dt));
+    };
     std::unique_ptr<MeshMotion> motion;
     if (flow_case.motion.type == "spin") {
         MeshMotionSettings settings;
@@ -211,45 +245,62 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
         motion = std::make_unique<MeshMotion>(world, mesh, settings);
         // An invalid cell after a motion update stops the run; keep the flow first.
         motion->on_invalid_mesh = [&](const MotionReport&) {
-            write_checkpoint(world, mesh, checkpoint_path, checkpoint_fields(solver, true),
-                             {0, physical_time, solver.residual_reference()});
+            write_step_checkpoint(solver.state(), solver.previous_state());
         };
+    }
+    const std::vector<Vec3> no_displacement(motion ? motion->wall_nodes().size() : 0);
+    if (first_iteration > 0) { // continue an unsteady run: rebuild the last two time levels
+        std::vector<Vec3> previous_positions = mesh.mesh.nodes;
+        if (motion) {
+            motion->update(double(first_iteration - 1) * dt, no_displacement);
+            previous_positions = mesh.mesh.nodes;
+            motion->update(double(first_iteration) * dt, no_displacement);
+        }
+        solver.previous_state() = std::move(restart_previous_state);
+        solver.restore_time_levels(dt, first_iteration, previous_positions);
     }
     log("[%8.2f s] unsteady run: %d steps of %.4g s, at most %d sub-iterations (%.1f orders), "
         "motion %s\n",
-        elapsed(), time.steps, time.time_step_s, time.max_subiterations,
-        time.subiteration_drop_orders, flow_case.motion.type.c_str());
+        elapsed(), time.steps, dt, time.max_subiterations, time.subiteration_drop_orders,
+        flow_case.motion.type.c_str());
     const double target = std::pow(10.0, -time.subiteration_drop_orders);
     for (long long step = first_iteration; step < time.steps; ++step) {
-        physical_time = double(step + 1) * time.time_step_s;
-        if (motion) motion->update(physical_time, std::vector<Vec3>(motion->wall_nodes().size()));
-        solver.begin_physical_step(time.time_step_s);
+        physical_time = double(step + 1) * dt;
+        if (motion) motion->update(physical_time, no_displacement);
+        solver.begin_physical_step(dt);
         ResidualReport residual;
-        int sub = 0;
-        for (; sub < time.max_subiterations; ++sub) {
+        int sub = 0, evaluations = 0;
+        for (; sub <= time.max_subiterations; ++sub) {
             last_good = solver.state();
             try {
-                residual = solver.iterate(time.cfl);
+                // After the last sub-iteration only the residual is measured.
+                residual = solver.iterate(time.cfl, sub == time.max_subiterations ? 1e300 : target);
             } catch (const FlowDivergence& error) {
-                on_divergence(error, step);
+                write_step_checkpoint(solver.previous_state(), solver.older_state());
+                solver.state() = last_good;
+                write_fields(world, mesh, solver, solution_path, physical_time);
+                throw CollectiveError(std::string(error.what()) + " in step " +
+                                      std::to_string(step) + "; " + checkpoint_path +
+                                      " holds the flow before that step (a restart repeats it), " +
+                                      solution_path + " the last good sub-iteration");
             }
+            evaluations += residual.residual_evaluations;
             if (residual.relative < target) break;
         }
+        sub = std::min(sub, time.max_subiterations);
         solver.end_physical_step();
-        const Coefficients c =
-            record(step, physical_time, residual, std::min(sub + 1, time.max_subiterations));
+        steps_done = step + 1;
+        const Coefficients c = record(step, physical_time, residual, sub, evaluations);
         if (step % paths.progress_every == 0 || step + 1 == time.steps) {
             const double per_step = elapsed() / double(step - first_iteration + 1);
-            log("[%8.2f s] step %6lld  t %.5f s  %2d sub-iterations (%.2f orders)  CX %+.5f  CZ "
-                "%+.5f  Cm_y %+.5f  "
-                "%.2f s/step  ETA %.0f s\n",
-                elapsed(), step, physical_time, std::min(sub + 1, time.max_subiterations),
-                -std::log10(residual.relative), c.cx, c.cz, c.cmy, per_step,
-                per_step * double(time.steps - step - 1));
+            log("[%8.2f s] step %6lld  t %.5f s  %2d sub-iterations, %3d residuals (%.2f orders)  "
+                "CX %+.5f  CZ %+.5f  Cm_y %+.5f  %.2f s/step  ETA %.0f s\n",
+                elapsed(), step, physical_time, sub, evaluations, -std::log10(residual.relative),
+                c.cx, c.cz, c.cmy, per_step, per_step * double(time.steps - step - 1));
         }
-        if (paths.checkpoint_every > 0 && (step + 1) % paths.checkpoint_every == 0)
-            write_checkpoint(world, mesh, checkpoint_path, checkpoint_fields(solver, true),
-                             {step + 1, physical_time, solver.residual_reference()});
+        if ((paths.checkpoint_every > 0 && steps_done % paths.checkpoint_every == 0) ||
+            steps_done == time.steps)
+            write_step_checkpoint(solver.state(), solver.previous_state());
     }
     write_fields(world, mesh, solver, solution_path, physical_time);
     log("[%8.2f s] wrote %s and the history\n", elapsed(), solution_path.c_str());

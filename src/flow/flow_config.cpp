@@ -67,7 +67,8 @@ FlowCase read_flow_case(const ConfigSection& root) {
         const ConfigSection numerics = root.section("numerics");
         numerics.allow_only({"flux", "order", "limiter", "venkatakrishnan_k",
                              "freeze_limiter_after_orders", "lusgs_relaxation",
-                             "first_order_iterations"});
+                             "first_order_iterations", "pseudo_time_solver", "krylov_iterations",
+                             "krylov_tolerance", "freeze_limiter_within_step"});
         flow.flux = numerics.text("flux", flow.flux);
         try {
             numerical_flux(flow.flux);
@@ -85,6 +86,19 @@ FlowCase read_flow_case(const ConfigSection& root) {
         if (flow.first_order_iterations < 0)
             numerics.fail("first_order_iterations", "must not be negative");
         if (flow.lusgs_relaxation < 1.0) numerics.fail("lusgs_relaxation", "must be at least 1");
+        try {
+            flow.pseudo_time_solver =
+                pseudo_time_solver_from_name(numerics.text("pseudo_time_solver", "lu_sgs"));
+        } catch (const Error& error) {
+            numerics.fail("pseudo_time_solver", error.what());
+        }
+        flow.freeze_limiter_within_step =
+            numerics.flag("freeze_limiter_within_step", flow.freeze_limiter_within_step);
+        flow.krylov_iterations = int(numerics.integer("krylov_iterations", flow.krylov_iterations));
+        if (flow.krylov_iterations < 1) numerics.fail("krylov_iterations", "must be at least 1");
+        flow.krylov_tolerance = numerics.number("krylov_tolerance", flow.krylov_tolerance);
+        if (!(flow.krylov_tolerance > 0.0 && flow.krylov_tolerance < 1.0))
+            numerics.fail("krylov_tolerance", "must lie between 0 and 1 (a relative residual drop)");
     }
 
     const ConfigSection boundaries = root.section("boundaries");

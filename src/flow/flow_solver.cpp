@@ -44,6 +44,13 @@ void FlowSolver::update_geometry_caches() {
     if (stencil_.offsets.size() != std::size_t(distributed_.mesh.owned_cell_count) + 1)
         stencil_ = node_stencil(distributed_.mesh);
     lsq_ = least_squares_matrices(distributed_.mesh, stencil_);
+    const Mesh& mesh = distributed_.mesh;
+    face_area_.resize(mesh.face_count());
+    face_unit_normal_.resize(mesh.face_count());
+    for (Index f = 0; f < mesh.face_count(); ++f) {
+        face_area_[f] = norm(mesh.face_area_vector[f]);
+        face_unit_normal_[f] = mesh.face_area_vector[f] * (1.0 / face_area_[f]);
+    }
 }
 
 void FlowSolver::set_uniform(const Primitive& q) {
@@ -59,7 +66,7 @@ BoundaryKind FlowSolver::boundary_of(Index marker) const {
 
 double FlowSolver::grid_speed(Index f) const {
     const double w = face_grid_flux_[f];
-    return w == 0.0 ? 0.0 : w / norm(distributed_.mesh.face_area_vector[f]);
+    return w == 0.0 ? 0.0 : w / face_area_[f];
 }
 
 void FlowSolver::exchange_state() {
@@ -91,8 +98,7 @@ void FlowSolver::compute_boundary_ghosts() {
     const Mesh& mesh = distributed_.mesh;
     ghosts_.resize(std::size_t(mesh.boundary_face_count()) * 5);
     for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
-        const Vec3& s = mesh.face_area_vector[f];
-        const Vec3 unit = s * (1.0 / norm(s));
+        const Vec3& unit = face_unit_normal_[f];
         const Primitive inside = to_primitive(&primitives_[std::size_t(mesh.face_owner[f]) * 5]);
         const Primitive ghost =
             ghost_state(boundary_of(mesh.face_marker[f]), inside, settings_.freestream, unit,
@@ -130,9 +136,8 @@ void FlowSolver::compute_residual() {
     };
     for (Index f = 0; f < mesh.interior_face_count; ++f) {
         const Index o = mesh.face_owner[f], n = mesh.face_neighbour[f];
-        const Vec3& s = mesh.face_area_vector[f];
-        const double area = norm(s);
-        const Vec3 unit = s * (1.0 / area);
+        const double area = face_area_[f];
+        const Vec3& unit = face_unit_normal_[f];
         const Vec3& x = mesh.face_centroid[f];
         const FlowVector F =
             flux_(reconstruct(o, x), reconstruct(n, x), unit, grid_speed(f), settings_.gas);
@@ -147,9 +152,8 @@ void FlowSolver::compute_residual() {
     }
     for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
         const Index o = mesh.face_owner[f];
-        const Vec3& s = mesh.face_area_vector[f];
-        const double area = norm(s);
-        const Vec3 unit = s * (1.0 / area);
+        const double area = face_area_[f];
+        const Vec3& unit = face_unit_normal_[f];
         const FlowVector F =
             boundary_flux(boundary_of(mesh.face_marker[f]), reconstruct(o, mesh.face_centroid[f]),
                           settings_.freestream, unit, grid_speed(f), flux_, settings_.gas);
@@ -176,8 +180,7 @@ void FlowSolver::compute_spectral_radii() {
     face_lambda_.resize(mesh.face_count());
     const GasModel& gas = settings_.gas;
     for (Index f = 0; f < mesh.face_count(); ++f) {
-        const Vec3& s = mesh.face_area_vector[f];
-        const Vec3 unit = s * (1.0 / norm(s));
+        const Vec3& unit = face_unit_normal_[f];
         const double* a = &primitives_[std::size_t(mesh.face_owner[f]) * 5];
         const double* b = f < mesh.interior_face_count
                               ? &primitives_[std::size_t(mesh.face_neighbour[f]) * 5]
@@ -211,85 +214,119 @@ ResidualReport FlowSolver::measure() {
     return report;
 }
 
-// Everything an iteration needs before its update: halo states, primitives, boundary
-// states, limited gradients, residual, spectral radii, and the residual norm.
-ResidualReport FlowSolver::evaluate_residual(bool second_order) {
+// The residual of the current state: halo states, primitives, boundary states, limited
+// gradients (frozen limiter if so set), spatial and unsteady terms.
+void FlowSolver::spatial_residual(bool second_order) {
     exchange_state();
     compute_primitives();
     compute_boundary_ghosts();
     second_order_ = second_order;
     if (second_order_) compute_gradients();
     compute_residual();
+}
+
+// Everything an iteration needs before its update: the residual, the spectral radii and
+// the residual norm.
+ResidualReport FlowSolver::evaluate_residual(bool second_order) {
+    spatial_residual(second_order);
     compute_spectral_radii();
     return measure();
 }
 
-ResidualReport FlowSolver::iterate(double cfl) {
-    const Mesh& mesh = distributed_.mesh;
-    const ResidualReport report =
-        evaluate_residual(settings_.order == 2 && iterations_ >= settings_.first_order_iterations);
-    ++iterations_;
+// Within a physical step the limiter keeps the values of the step's first sub-iteration
+// when so set: a limiter re-evaluated at every sub-iteration switches between cells and
+// stalls the sub-iterations near one order, and Newton needs a differentiable residual.
+void FlowSolver::freeze_limiter_for_step() {
+    if (time_step_ > 0.0 && settings_.freeze_limiter_within_step) limiter_frozen_ = true;
+}
 
+bool FlowSolver::second_order_now() const {
+    return settings_.order == 2 && iterations_ >= settings_.first_order_iterations;
+}
+
+ResidualReport FlowSolver::iterate(double cfl, double stop_below) {
+    if (settings_.pseudo_time_solver == PseudoTimeSolver::newton_krylov)
+        return newton_krylov_iterate(cfl, stop_below);
+    const ResidualReport report = evaluate_residual(second_order_now());
+    if (report.relative < stop_below) return report;
+    ++iterations_;
+    freeze_limiter_for_step();
+    compute_lusgs_diagonal(cfl);
+    std::vector<double> rhs(residual_.size());
+    for (std::size_t k = 0; k < rhs.size(); ++k)
+        rhs[k] = -residual_[k];
+    std::vector<double> delta;
+    lusgs_solve(state_.data(), primitives_.data(), rhs, delta, true);
+    for (std::size_t k = 0; k < delta.size(); ++k)
+        state_[k] += delta[k];
+    check_state();
+    return report;
+}
+
+void FlowSolver::compute_lusgs_diagonal(double cfl) {
+    const Mesh& mesh = distributed_.mesh;
     const Index owned = mesh.owned_cell_count;
     const double omega = settings_.lusgs_relaxation;
     const bool bdf2 = physical_step_ > 0;
     const double unsteady_diagonal = time_step_ > 0.0 ? (bdf2 ? 1.5 : 1.0) / time_step_ : 0.0;
-    std::vector<double> diagonal(owned, 0.0);
+    diagonal_.resize(owned);
+    pseudo_time_term_.resize(owned);
     for (Index i = 0; i < owned; ++i) {
         double sum = 0.0;
         for (Index f : mesh.faces_of_cell(i))
-            sum += face_lambda_[f] * norm(mesh.face_area_vector[f]);
+            sum += face_lambda_[f] * face_area_[f];
         // V / dtau = sum(lambda |S|) / CFL with the local pseudo-time step.
-        diagonal[i] = sum / cfl + 0.5 * omega * sum + unsteady_diagonal * mesh.cell_volume[i];
+        pseudo_time_term_[i] = sum / cfl;
+        diagonal_[i] = sum / cfl + 0.5 * omega * sum + unsteady_diagonal * mesh.cell_volume[i];
     }
-    std::vector<double> delta(std::size_t(owned) * 5, 0.0);
-    // Off-diagonal term of neighbour j for cell i: 1/2 (dF_j . S_ij - omega lambda |S| dU_j).
-    auto add_neighbour = [&](Index i, Index f, double* sum) {
-        const Index j = mesh.face_owner[f] == i ? mesh.face_neighbour[f] : mesh.face_owner[f];
+}
+
+// Symmetric Gauss-Seidel solution of (D + L) D^-1 (D + U) delta = rhs, the off-diagonal
+// blocks of neighbour j being 1/2 (A_j S_ij - omega lambda |S|) with the exact Jacobian
+// A_j of the physical flux at (u, q) (Jameson & Yoon). Ghost cells are not swept (their
+// corrections are lagged, i.e. zero).
+void FlowSolver::lusgs_solve(const double* u, const double* q, const std::vector<double>& rhs,
+                             std::vector<double>& delta, bool bound) const {
+    const Mesh& mesh = distributed_.mesh;
+    const Index owned = mesh.owned_cell_count;
+    const double omega = settings_.lusgs_relaxation;
+    delta.assign(std::size_t(owned) * 5, 0.0);
+    auto add_neighbour = [&](Index i, Index f, Index j, double* sum) {
         const double sign = mesh.face_owner[f] == i ? 1.0 : -1.0;
-        const Vec3& s = mesh.face_area_vector[f];
-        const double area = norm(s);
-        const Vec3 unit = s * (sign / area);
-        const double speed = sign * grid_speed(f);
-        const double* u = &state_[std::size_t(j) * 5];
+        const double area = face_area_[f];
+        const Vec3 unit = face_unit_normal_[f] * sign;
         const double* du = &delta[std::size_t(j) * 5];
-        double perturbed[5];
+        const FlowVector a = physical_flux_jacobian_product(
+            to_primitive(q + std::size_t(j) * 5), u + std::size_t(j) * 5, du, unit,
+            sign * grid_speed(f), settings_.gas);
+        const double dissipation = omega * face_lambda_[f];
         for (int k = 0; k < 5; ++k)
-            perturbed[k] = u[k] + du[k];
-        const FlowVector f1 =
-            physical_flux(primitive(perturbed, settings_.gas), unit, speed, settings_.gas);
-        const FlowVector f0 =
-            physical_flux(primitive(u, settings_.gas), unit, speed, settings_.gas);
-        for (int k = 0; k < 5; ++k)
-            sum[k] += 0.5 * ((f1[k] - f0[k]) * area - omega * face_lambda_[f] * area * du[k]);
+            sum[k] += 0.5 * area * (a[k] - dissipation * du[k]);
     };
     for (Index i = 0; i < owned; ++i) { // forward sweep (lower neighbours)
         double sum[5] = {};
         for (Index f : mesh.faces_of_cell(i)) {
             if (f >= mesh.interior_face_count) continue;
             const Index j = mesh.face_owner[f] == i ? mesh.face_neighbour[f] : mesh.face_owner[f];
-            if (j < i) add_neighbour(i, f, sum);
+            if (j < i) add_neighbour(i, f, j, sum);
         }
+        double* d = &delta[std::size_t(i) * 5];
         for (int k = 0; k < 5; ++k)
-            delta[std::size_t(i) * 5 + k] =
-                (-residual_[std::size_t(i) * 5 + k] - sum[k]) / diagonal[i];
-        limit_correction(&state_[std::size_t(i) * 5], &delta[std::size_t(i) * 5]);
+            d[k] = (rhs[std::size_t(i) * 5 + k] - sum[k]) / diagonal_[i];
+        if (bound) limit_correction(u + std::size_t(i) * 5, d);
     }
     for (Index i = owned - 1; i >= 0; --i) { // backward sweep (upper neighbours, owned only)
         double sum[5] = {};
         for (Index f : mesh.faces_of_cell(i)) {
             if (f >= mesh.interior_face_count) continue;
             const Index j = mesh.face_owner[f] == i ? mesh.face_neighbour[f] : mesh.face_owner[f];
-            if (j > i && j < owned) add_neighbour(i, f, sum);
+            if (j > i && j < owned) add_neighbour(i, f, j, sum);
         }
+        double* d = &delta[std::size_t(i) * 5];
         for (int k = 0; k < 5; ++k)
-            delta[std::size_t(i) * 5 + k] -= sum[k] / diagonal[i];
-        limit_correction(&state_[std::size_t(i) * 5], &delta[std::size_t(i) * 5]);
+            d[k] -= sum[k] / diagonal_[i];
+        if (bound) limit_correction(u + std::size_t(i) * 5, d);
     }
-    for (std::size_t k = 0; k < delta.size(); ++k)
-        state_[k] += delta[k];
-    check_state();
-    return report;
 }
 
 // Scales a cell's correction so that density and pressure change by at most a factor 2
@@ -325,7 +362,7 @@ ResidualReport FlowSolver::explicit_step(double cfl) {
     for (Index i = 0; i < mesh.owned_cell_count; ++i) {
         double sum = 0.0;
         for (Index f : mesh.faces_of_cell(i))
-            sum += face_lambda_[f] * norm(mesh.face_area_vector[f]);
+            sum += face_lambda_[f] * face_area_[f];
         const double step = cfl / sum; // dtau / V
         for (int k = 0; k < 5; ++k)
             state_[std::size_t(i) * 5 + k] -= step * residual_[std::size_t(i) * 5 + k];
@@ -392,6 +429,31 @@ void FlowSolver::begin_physical_step(double dt) {
     swept_previous_ = swept;
     time_step_ = dt;
     reference_residual_ = -1.0;
+    // The limiter of this step is set at its first sub-iteration (see FlowSettings).
+    if (settings_.freeze_limiter_within_step) limiter_frozen_ = false;
+}
+
+void FlowSolver::set_limiter(std::vector<double> factors, bool frozen) {
+    factors.resize(std::size_t(distributed_.mesh.owned_cell_count) * 5, 1.0);
+    frozen_limiter_ = std::move(factors);
+    limiter_frozen_ = frozen;
+}
+
+void FlowSolver::restore_time_levels(double dt, long long step,
+                                     const std::vector<Vec3>& previous_positions) {
+    Mesh& mesh = distributed_.mesh;
+    if (!(dt > 0.0) || step < 1) throw Error("flow: restore_time_levels needs dt > 0, step >= 1");
+    Mesh before = mesh;
+    before.nodes = previous_positions;
+    compute_geometry(before);
+    compute_geometry(mesh);
+    volume_n_ = before.cell_volume;
+    volume_at_positions_ = mesh.cell_volume;
+    swept_previous_ = swept_volumes(mesh, previous_positions, mesh.nodes);
+    positions_ = mesh.nodes;
+    update_geometry_caches();
+    time_step_ = dt;
+    physical_step_ = step;
 }
 
 void FlowSolver::end_physical_step() {

@@ -23,6 +23,13 @@
 
 namespace spinflex {
 
+// How each pseudo-time iteration solves its linear system: LU-SGS alone (one symmetric
+// Gauss-Seidel sweep pair on the approximate first-order Jacobian), or a Newton step
+// whose linear system with the exact second-order Jacobian (finite-difference
+// products, limiter frozen within the step) is solved by GMRES preconditioned by LU-SGS.
+enum class PseudoTimeSolver { lu_sgs, newton_krylov };
+PseudoTimeSolver pseudo_time_solver_from_name(const std::string& name);
+
 struct FlowSettings {
     GasModel gas;
     Primitive freestream;
@@ -32,9 +39,14 @@ struct FlowSettings {
     double venkatakrishnan_k = 5.0;
     // Freeze the limiter once the residual has fallen this many orders (<= 0: never).
     double freeze_limiter_after_orders = 0.0;
+    // Unsteady: the limiter of each physical step is the one of its first sub-iteration.
+    bool freeze_limiter_within_step = true;
     // Boundary condition of each marker: (marker name or prefix, condition).
     std::vector<std::pair<std::string, BoundaryKind>> boundaries;
     double lusgs_relaxation = 1.0; // omega >= 1 of the LU-SGS diagonal
+    PseudoTimeSolver pseudo_time_solver = PseudoTimeSolver::lu_sgs;
+    int krylov_iterations = 10;     // Newton-Krylov: GMRES iterations per Newton step at most
+    double krylov_tolerance = 0.05; // and the linear residual drop that ends them
     // Pseudo-iterations run first order before second order starts (a robust start from
     // a uniform flow, e.g. behind the missile's blunt base).
     int first_order_iterations = 0;
@@ -43,6 +55,7 @@ struct FlowSettings {
 struct ResidualReport {
     double density_rms = 0.0; // RMS over all cells of (residual of rho) / volume, kg/(m^3 s)
     double relative = 1.0;    // density_rms over the first one of the run (or the step)
+    int residual_evaluations = 1; // spent by the iteration (Newton-Krylov: 1 + GMRES iterations)
 };
 
 // A cell whose density or pressure became non-positive or not finite.
@@ -72,9 +85,11 @@ class FlowSolver {
     const Mesh& mesh() const { return distributed_.mesh; }
     const FlowSettings& settings() const { return settings_; }
 
-    // One LU-SGS pseudo-time iteration (steady, or a sub-iteration of the current
-    // physical step). Collective.
-    ResidualReport iterate(double cfl);
+    // One pseudo-time iteration (steady, or a sub-iteration of the current physical
+    // step): LU-SGS or a Newton-Krylov step. Returns the residual of the state it started
+    // from; when that is already below stop_below (relative), the state is left as it is.
+    // Collective.
+    ResidualReport iterate(double cfl, double stop_below = 0.0);
     // One explicit forward-Euler step with local time steps (verification only).
     ResidualReport explicit_step(double cfl);
 
@@ -102,6 +117,19 @@ class FlowSolver {
     // Checks density and pressure of the owned cells; throws FlowDivergence (collective).
     void check_state() const;
 
+    // Restarts: what a checkpoint needs beyond the state to continue a run bit for bit.
+    long long iteration_count() const { return iterations_; }
+    void set_iteration_count(long long count) { iterations_ = count; }
+    bool limiter_frozen() const { return limiter_frozen_; }
+    // 5 limiter factors per owned cell (empty before the first limited residual).
+    const std::vector<double>& limiter_factors() const { return frozen_limiter_; }
+    void set_limiter(std::vector<double> factors, bool frozen);
+    // Unsteady restart after `step` (>= 1) physical steps of dt: the mesh nodes are at
+    // t_n, state() holds U^n and previous_state() U^(n-1); `previous_positions` are the
+    // node positions at t_(n-1). Rebuilds V^n, V^(n-1) and the swept volumes of the last
+    // step exactly as the run had them.
+    void restore_time_levels(double dt, long long step, const std::vector<Vec3>& previous_positions);
+
     // For checkpoints: previous time levels (unsteady).
     const std::vector<double>& limited_gradients() const { return gradients_; } // 15 per cell
     std::vector<double>& previous_state() { return state_n_; }
@@ -115,6 +143,13 @@ class FlowSolver {
     void compute_gradients();
     void compute_residual(); // residual_ of the owned cells (spatial + unsteady terms)
     void compute_spectral_radii();
+    void spatial_residual(bool second_order);
+    bool second_order_now() const;
+    void compute_lusgs_diagonal(double cfl);
+    void lusgs_solve(const double* state, const double* primitives, const std::vector<double>& rhs,
+                     std::vector<double>& delta, bool bound) const;
+    ResidualReport newton_krylov_iterate(double cfl, double stop_below);
+    void freeze_limiter_for_step();
     BoundaryKind boundary_of(Index marker) const;
     double grid_speed(Index face) const;
     ResidualReport measure();
@@ -131,6 +166,8 @@ class FlowSolver {
     GradientStencil stencil_;
     std::vector<double> state_, primitives_, gradients_, ghosts_, residual_, lsq_;
     std::vector<double> face_lambda_, frozen_limiter_;
+    std::vector<double> face_area_, diagonal_, pseudo_time_term_;
+    std::vector<Vec3> face_unit_normal_;
     bool limiter_frozen_ = false, second_order_ = false;
     long long iterations_ = 0;
     double reference_residual_ = -1.0, first_residual_ = -1.0;

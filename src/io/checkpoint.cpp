@@ -25,6 +25,8 @@ void write_checkpoint(const Communicator& communicator, const DistributedMesh& d
         file.write_attribute("/", "step", info.step);
         file.write_attribute("/", "time", info.time);
         file.write_attribute("/", "residual_reference", info.residual_reference);
+        file.write_attribute("/", "solver_iterations", info.solver_iterations);
+        file.write_attribute("/", "limiter_frozen", (long long)info.limiter_frozen);
         file.write_attribute("/", "global_cell_count", (long long)distributed.global_cell_count);
         file.flush();
     }
@@ -51,12 +53,22 @@ std::map<std::string, std::vector<double>> read_checkpoint(const Communicator& c
     info.step = file.read_integer_attribute("/", "step");
     info.time = file.read_double_attribute("/", "time");
     info.residual_reference = file.read_double_attribute("/", "residual_reference");
+    // Checkpoints written before these existed: counted iterations = step, live limiter.
+    info.solver_iterations = file.has_attribute("/", "solver_iterations")
+                                 ? file.read_integer_attribute("/", "solver_iterations")
+                                 : info.step;
+    info.limiter_frozen = file.has_attribute("/", "limiter_frozen") &&
+                          file.read_integer_attribute("/", "limiter_frozen") != 0;
     std::vector<std::int64_t> rows(mesh.cell_count());
     for (Index c = 0; c < mesh.cell_count(); ++c)
         rows[c] = mesh.cell_global_ids.empty() ? c : mesh.cell_global_ids[c];
     std::map<std::string, std::vector<double>> result;
-    for (const std::string& name : names)
+    for (std::string name : names) {
+        const bool optional = !name.empty() && name.back() == '?';
+        if (optional) name.pop_back();
+        if (optional && !file.exists("/fields/" + name)) continue;
         result[name] = file.read_rows<double>("/fields/" + name, rows);
+    }
     (void)communicator;
     return result;
 }

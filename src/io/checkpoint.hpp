@@ -16,6 +16,8 @@ struct CheckpointInfo {
     long long step = 0;
     double time = 0.0;               // s
     double residual_reference = 0.0; // what residuals are measured against (0: none)
+    long long solver_iterations = 0; // pseudo-time iterations done (first-order start)
+    bool limiter_frozen = false;     // the stored "limiter" field is in use
 };
 
 void write_checkpoint(const Communicator& communicator, const DistributedMesh& mesh,
@@ -23,7 +25,8 @@ void write_checkpoint(const Communicator& communicator, const DistributedMesh& m
                       const CheckpointInfo& info);
 
 // Reads the named fields for the rank's cells (owned and ghosts); components per cell
-// as stored. Collective.
+// as stored; a name ending in '?' is optional (left out of the result when the file has
+// no such field). Collective.
 std::map<std::string, std::vector<double>> read_checkpoint(const Communicator& communicator,
                                                            const DistributedMesh& mesh,
                                                            const std::string& path,

@@ -1,5 +1,7 @@
 #include "io/hdf5_file.hpp"
 
+#include <filesystem>
+
 #include "core/error.hpp"
 #include "parallel/hdf5_access.hpp"
 
@@ -54,9 +56,13 @@ Hdf5File::Hdf5File(const std::string& path, Hdf5Mode mode, bool parallel)
     else
         id = H5Fopen(path.c_str(), mode == Hdf5Mode::read ? H5F_ACC_RDONLY : H5F_ACC_RDWR,
                      access.get());
+    if (id < 0 && mode != Hdf5Mode::create && !std::filesystem::exists(path))
+        throw Error(path + ": no such file");
     if (id < 0)
         throw Error(path + ": cannot " + (mode == Hdf5Mode::create ? "create" : "open") +
-                    " HDF5 file");
+                    " HDF5 file" +
+                    (mode == Hdf5Mode::create ? " (does the directory exist and is it writable?)"
+                                              : " (not an HDF5 file, or damaged)"));
     file_ = Hdf5Handle(id, H5Fclose);
 }
 
@@ -229,6 +235,10 @@ double Hdf5File::read_double_attribute(const std::string& object, const std::str
     if (attribute.get() < 0 || H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, &value) < 0)
         fail("missing attribute " + object + ":" + name);
     return value;
+}
+
+bool Hdf5File::has_attribute(const std::string& object, const std::string& name) const {
+    return H5Aexists_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
 }
 
 long long Hdf5File::read_integer_attribute(const std::string& object,

@@ -62,6 +62,7 @@ class Hdf5File {
     void write_attribute(const std::string& object, const std::string& name, long long value) const;
     void write_attribute(const std::string& object, const std::string& name,
                          const std::string& value) const;
+    bool has_attribute(const std::string& object, const std::string& name) const;
     double read_double_attribute(const std::string& object, const std::string& name) const;
     long long read_integer_attribute(const std::string& object, const std::string& name) const;
     std::string read_string_attribute(const std::string& object, const std::string& name) const;

@@ -26,6 +26,13 @@ FlowVector rusanov_flux(const Primitive& left, const Primitive& right, const Vec
 FlowVector physical_flux(const Primitive& state, const Vec3& normal, double grid_speed,
                          const GasModel& gas);
 
+// The product (dF/dU) dU of that flux's Jacobian with a change dU of the conservative
+// state u (whose primitive form is q): the linearisation the LU-SGS sweeps and the
+// Newton-Krylov preconditioner use.
+FlowVector physical_flux_jacobian_product(const Primitive& q, const double* u, const double* du,
+                                          const Vec3& normal, double grid_speed,
+                                          const GasModel& gas);
+
 // By name ("roe", "ausm_plus", "rusanov"); throws with the list of valid names.
 NumericalFlux numerical_flux(const std::string& name);
 

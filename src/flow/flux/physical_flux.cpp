@@ -15,6 +15,22 @@ FlowVector physical_flux(const Primitive& q, const Vec3& n, double grid_speed,
             energy * relative + q.pressure * normal_velocity};
 }
 
+FlowVector physical_flux_jacobian_product(const Primitive& q, const double* u, const double* du,
+                                          const Vec3& n, double grid_speed, const GasModel& gas) {
+    const Vec3& v = q.velocity;
+    const Vec3 dm{du[1], du[2], du[3]};
+    const double inverse_density = 1.0 / u[0];
+    const Vec3 dv = (dm - v * du[0]) * inverse_density;
+    const double dp = (gas.gamma - 1.0) * (du[4] - dot(v, dm) + 0.5 * dot(v, v) * du[0]);
+    const double normal_velocity = dot(v, n), relative = normal_velocity - grid_speed;
+    const double d_normal_velocity = dot(dv, n);
+    return {dot(dm, n) - grid_speed * du[0],
+            dm.x * relative + u[1] * d_normal_velocity + dp * n.x,
+            dm.y * relative + u[2] * d_normal_velocity + dp * n.y,
+            dm.z * relative + u[3] * d_normal_velocity + dp * n.z,
+            du[4] * relative + (u[4] + q.pressure) * d_normal_velocity + dp * normal_velocity};
+}
+
 NumericalFlux numerical_flux(const std::string& name) {
     if (name == "roe") return roe_flux;
     if (name == "ausm_plus") return ausm_plus_flux;

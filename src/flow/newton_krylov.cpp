@@ -1,0 +1,104 @@
+// Newton-Krylov pseudo-time iteration of FlowSolver: one Newton step on the pseudo-time
+// regularised system (V/dtau + dR/dU) dU = -R, where R is the full second-order
+// residual (with the unsteady BDF term). GMRES solves it matrix-free, each product
+// (dR/dU) v being a finite difference of two residuals with the limiter frozen at the
+// step's base state (so that R is differentiable), right-preconditioned by the LU-SGS
+// sweeps. Unknowns and equations are scaled by the free-stream values and the residual
+// by 1/V, so that the GMRES norm is the RMS of the scaled time derivative, the norm the
+// solver reports.
+#include "flow/flow_solver.hpp"
+#include "flow/linear/gmres.hpp"
+
+#include <cmath>
+
+namespace spinflex {
+
+PseudoTimeSolver pseudo_time_solver_from_name(const std::string& name) {
+    if (name == "lu_sgs") return PseudoTimeSolver::lu_sgs;
+    if (name == "newton_krylov") return PseudoTimeSolver::newton_krylov;
+    throw Error("unknown pseudo-time solver '" + name + "' (valid: lu_sgs, newton_krylov)");
+}
+
+ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below) {
+    const Mesh& mesh = distributed_.mesh;
+    const std::size_t owned = std::size_t(mesh.owned_cell_count);
+    const bool second = second_order_now();
+    ResidualReport report = evaluate_residual(second); // the limiter of the base state
+    if (report.relative < stop_below) return report;
+    ++iterations_;
+    compute_lusgs_diagonal(cfl);
+
+    const std::vector<double> base_state = state_, base_primitives = primitives_,
+                              base_residual = residual_;
+    // Scales: unknown k of cell i is dU / s_k, equation k is R / (V_i s_k).
+    double scale[5];
+    {
+        const Primitive& inf = settings_.freestream;
+        const double q = norm(inf.velocity) + sound_speed(inf, settings_.gas);
+        const double values[5] = {inf.density, inf.density * q, inf.density * q, inf.density * q,
+                                  inf.density * q * q};
+        std::copy(values, values + 5, scale);
+    }
+    std::vector<double> weight(owned * 5);
+    for (std::size_t i = 0; i < owned; ++i)
+        for (int k = 0; k < 5; ++k)
+            weight[5 * i + k] = 1.0 / (mesh.cell_volume[i] * scale[k]);
+    const InnerProduct inner = [&](const std::vector<double>& a, const std::vector<double>& b) {
+        double sum = 0.0;
+        for (std::size_t e = 0; e < a.size(); ++e)
+            sum += a[e] * b[e];
+        return communicator_.sum(sum);
+    };
+    auto scaled_norm = [&](const double* v) {
+        double sum = 0.0;
+        for (std::size_t e = 0; e < owned * 5; ++e)
+            sum += (v[e] / scale[e % 5]) * (v[e] / scale[e % 5]);
+        return std::sqrt(communicator_.sum(sum));
+    };
+    const double state_norm = scaled_norm(base_state.data());
+    auto precondition = [&](const std::vector<double>& in, std::vector<double>& correction) {
+        std::vector<double> rhs(in.size());
+        for (std::size_t e = 0; e < in.size(); ++e)
+            rhs[e] = in[e] / weight[e];
+        lusgs_solve(base_state.data(), base_primitives.data(), rhs, correction, false);
+    };
+
+    const bool frozen_before = limiter_frozen_;
+    limiter_frozen_ = true; // R stays differentiable along the products
+    std::vector<double> correction;
+    const LinearOperator apply = [&](const std::vector<double>& in, std::vector<double>& out) {
+        precondition(in, correction);
+        const double size = scaled_norm(correction.data());
+        out.assign(in.size(), 0.0);
+        if (size == 0.0) return;
+        const double epsilon = 1e-7 * (1.0 + state_norm) / size;
+        for (std::size_t e = 0; e < owned * 5; ++e)
+            state_[e] = base_state[e] + epsilon * correction[e];
+        spatial_residual(second);
+        for (std::size_t e = 0; e < owned * 5; ++e)
+            out[e] = weight[e] * ((residual_[e] - base_residual[e]) / epsilon +
+                                  pseudo_time_term_[e / 5] * correction[e]);
+    };
+    std::vector<double> b(owned * 5);
+    for (std::size_t e = 0; e < b.size(); ++e)
+        b[e] = -weight[e] * base_residual[e];
+    const GmresResult linear =
+        gmres(apply, inner, b, {settings_.krylov_iterations, settings_.krylov_tolerance});
+    limiter_frozen_ = frozen_before;
+    freeze_limiter_for_step();
+
+    precondition(linear.solution, correction);
+    state_ = base_state;
+    for (std::size_t i = 0; i < owned; ++i) {
+        limit_correction(&state_[5 * i], &correction[5 * i]);
+        for (int k = 0; k < 5; ++k)
+            state_[5 * i + k] += correction[5 * i + k];
+    }
+    residual_ = base_residual;
+    primitives_ = base_primitives;
+    check_state();
+    report.residual_evaluations = 1 + linear.iterations;
+    return report;
+}
+
+} // namespace spinflex
