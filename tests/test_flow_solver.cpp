@@ -303,6 +303,113 @@ TEST(FlowSolver, SodShockTubeWithDualTimeConvergesToTheExactSolution) {
     EXPECT_LT(errors[2], errors[1] / std::sqrt(2.0));
 }
 
+namespace {
+
+// The Sod tube of `cells` cells integrated with dual time to t = 0.2 with the given
+// pseudo-time solver, each step converged `orders` orders; returns the global state.
+std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, int& most) {
+    const std::string path = output_dir() + "/tube_" + std::to_string(cells) + ".su2";
+    if (world().is_root()) test::write_box_su2(path, cells, 1, 1, 1.0, 0.02, 0.02);
+    world().barrier();
+    DistributedMesh distributed = distribute_mesh(world(), path);
+    FlowSettings settings;
+    settings.freestream = {1.0, {0.0, 0.0, 0.0}, 1.0};
+    settings.flux = "roe";
+    settings.pseudo_time_solver = pseudo;
+    settings.krylov_iterations = 20;
+    settings.krylov_tolerance = 1e-3;
+    settings.boundaries = {{"xmin", BoundaryKind::supersonic_outflow},
+                           {"xmax", BoundaryKind::supersonic_outflow},
+                           {"sides", BoundaryKind::symmetry}};
+    FlowSolver solver(world(), distributed, settings);
+    const Mesh& mesh = distributed.mesh;
+    for (Index c = 0; c < mesh.cell_count(); ++c) {
+        const bool left = mesh.cell_centroid[c].x < 0.5;
+        const FlowVector u =
+            conservative({left ? 1.0 : 0.125, {0, 0, 0}, left ? 1.0 : 0.1}, settings.gas);
+        for (int k = 0; k < 5; ++k)
+            solver.state()[std::size_t(c) * 5 + k] = u[k];
+    }
+    const double dt = 0.2 / cells;
+    most = 0;
+    for (int step = 0; step < cells; ++step) {
+        solver.begin_physical_step(dt);
+        int sub = 0;
+        while (sub < 400 && solver.iterate(1e3, std::pow(10.0, -orders)).relative >=
+                                std::pow(10.0, -orders))
+            ++sub;
+        most = std::max(most, sub);
+        solver.end_physical_step();
+    }
+    return gather_global(distributed, solver.state(), 5);
+}
+
+} // namespace
+
+TEST(FlowSolver, NewtonKrylovAndLuSgsSolveTheSameUnsteadyEquations) {
+    // With the limiter frozen within each step both pseudo-time solvers converge to the
+    // same discrete BDF2 solution: converged 8 orders per step, the two differ by the
+    // remaining sub-iteration error (relative 1e-8 of the step's first residual, which
+    // accumulates over 60 steps to well below 1e-6).
+    int most_lusgs = 0, most_newton = 0;
+    const auto lusgs = sod_with(PseudoTimeSolver::lu_sgs, 60, 8.0, most_lusgs);
+    const auto newton = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_newton);
+    const double difference = max_relative_difference(newton, lusgs);
+    if (world().is_root())
+        std::printf("[ info ] Sod, 60 cells, 8 orders per step: LU-SGS at most %d iterations, "
+                    "Newton-Krylov at most %d Newton steps; states differ by %.2e\n",
+                    most_lusgs, most_newton, difference);
+    EXPECT_LT(difference, 1e-6);
+    EXPECT_LT(most_newton, most_lusgs);
+    // 1 rank vs 2 ranks: the same equations, solved to 8 orders on either.
+    const auto serial = compare_with_serial("sod_newton", newton);
+    if (!serial.empty()) {
+        EXPECT_LT(max_relative_difference(newton, serial), 1e-6);
+    }
+}
+
+TEST(FlowSolver, NewtonKrylovConvergesTheWedge) {
+    DistributedMesh distributed = distribute_mesh(world(), test::mesh("wedge.msh"));
+    GasModel gas;
+    FlowSettings settings;
+    settings.freestream = freestream_of(2.5, 1e5, 300.0, 0.0, 0.0, gas);
+    settings.flux = "roe";
+    settings.pseudo_time_solver = PseudoTimeSolver::newton_krylov;
+    settings.krylov_iterations = 20;
+    settings.freeze_limiter_after_orders = 3.0;
+    settings.boundaries = {{"wall", BoundaryKind::slip_wall},
+                           {"inflow", BoundaryKind::supersonic_inflow},
+                           {"top", BoundaryKind::farfield},
+                           {"outflow", BoundaryKind::supersonic_outflow},
+                           {"symmetry", BoundaryKind::symmetry}};
+    FlowSolver solver(world(), distributed, settings);
+    ResidualReport report;
+    int steps = 0, evaluations = 0;
+    for (; steps < 200; ++steps) {
+        report = solver.iterate(std::min(1e4, 5.0 * std::pow(2.0, steps)), 1e-10);
+        evaluations += report.residual_evaluations;
+        if (report.relative < 1e-10) break;
+    }
+    if (world().is_root())
+        std::printf("[ info ] wedge, Newton-Krylov: %.1f orders in %d Newton steps, %d residual "
+                    "evaluations\n",
+                    -std::log10(report.relative), steps, evaluations);
+    EXPECT_LT(report.relative, 1e-10);
+    const Mesh& mesh = distributed.mesh;
+    std::vector<double> sums{0.0, 0.0};
+    for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
+        if (mesh.marker_names[mesh.face_marker[f]] != "wall" || mesh.face_centroid[f].x < 0.9)
+            continue;
+        sums[0] += primitive(&solver.state()[std::size_t(mesh.face_owner[f]) * 5], gas).pressure;
+        sums[1] += 1.0;
+    }
+    world().sum_in_place(sums);
+    const double ratio = sums[0] / sums[1] / settings.freestream.pressure;
+    if (world().is_root())
+        std::printf("[ info ] wedge, Newton-Krylov: plateau p2/p1 = %.4f (exact 1.8639)\n", ratio);
+    EXPECT_NEAR(ratio, 1.8639, 0.01 * 1.8639);
+}
+
 TEST(FlowSolver, ForcesAndGeneralizedForcesOfAUniformPressure) {
     // A uniform excess pressure dp on the closed box: no net force or moment, and with
     // phi(x) = x at every face, Q = dp sum(S . x) = 3 dp V (divergence theorem).

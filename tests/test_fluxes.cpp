@@ -59,6 +59,35 @@ TEST(Fluxes, ConsistentWithThePhysicalFlux) {
     }
 }
 
+TEST(Fluxes, JacobianProductIsTheDerivativeOfThePhysicalFlux) {
+    // Against a central difference of the flux along dU: its error is h^2/6 times the
+    // third derivative, of relative size about 1e-10 for h = 1e-5 (the state scale is 1),
+    // far below the 1e-7 asked.
+    std::mt19937 random(11);
+    std::normal_distribution<double> g;
+    for (int trial = 0; trial < 200; ++trial) {
+        const Primitive q = random_state(random);
+        const Vec3 n = random_normal(random);
+        const double grid = std::uniform_real_distribution<double>(-100.0, 100.0)(random);
+        const FlowVector u = conservative(q, air);
+        double du[5];
+        for (int k = 0; k < 5; ++k)
+            du[k] = g(random) * std::abs(u[k] == 0.0 ? 1.0 : u[k]);
+        const double h = 1e-5;
+        FlowVector plus, minus;
+        for (int k = 0; k < 5; ++k)
+            plus[k] = u[k] + h * du[k], minus[k] = u[k] - h * du[k];
+        const FlowVector fp = physical_flux(primitive(plus, air), n, grid, air);
+        const FlowVector fm = physical_flux(primitive(minus, air), n, grid, air);
+        const FlowVector product = physical_flux_jacobian_product(q, u.data(), du, n, grid, air);
+        FlowVector difference;
+        for (int k = 0; k < 5; ++k)
+            difference[k] = (fp[k] - fm[k]) / (2 * h);
+        for (int k = 0; k < 5; ++k)
+            ASSERT_NEAR(product[k], difference[k], 1e-7 * scale_of(difference)) << k;
+    }
+}
+
 TEST(Fluxes, GalileanInvariantWithTheGrid) {
     std::mt19937 random(11);
     for (const char* name : {"roe", "ausm_plus", "rusanov"}) {

@@ -282,11 +282,15 @@ void FlowSolver::compute_lusgs_diagonal(double cfl) {
 }
 
 // Symmetric Gauss-Seidel solution of (D + L) D^-1 (D + U) delta = rhs, the off-diagonal
-// blocks of neighbour j being 1/2 (A_j S_ij - omega lambda |S|) with the exact Jacobian
-// A_j of the physical flux at (u, q) (Jameson & Yoon). Ghost cells are not swept (their
-// corrections are lagged, i.e. zero).
+// blocks of neighbour j being 1/2 (A_j S_ij - omega lambda |S|) (Jameson & Yoon). The
+// pseudo-time update (nonlinear) takes A_j du_j as the flux difference F(u_j + du_j) -
+// F(u_j) and bounds each cell's correction: with the exact product A_j du_j instead, the
+// missile's steady run fell into a two-step oscillation in one base-wake cell at 3.9
+// orders on 2 ranks, while the flux difference converged. As a preconditioner (linear)
+// it takes the exact product. Ghost cells are not swept (their corrections are lagged,
+// i.e. zero). u and q: the conservative and primitive states of the linearisation.
 void FlowSolver::lusgs_solve(const double* u, const double* q, const std::vector<double>& rhs,
-                             std::vector<double>& delta, bool bound) const {
+                             std::vector<double>& delta, bool nonlinear) const {
     const Mesh& mesh = distributed_.mesh;
     const Index owned = mesh.owned_cell_count;
     const double omega = settings_.lusgs_relaxation;
@@ -296,9 +300,23 @@ void FlowSolver::lusgs_solve(const double* u, const double* q, const std::vector
         const double area = face_area_[f];
         const Vec3 unit = face_unit_normal_[f] * sign;
         const double* du = &delta[std::size_t(j) * 5];
-        const FlowVector a = physical_flux_jacobian_product(
-            to_primitive(q + std::size_t(j) * 5), u + std::size_t(j) * 5, du, unit,
-            sign * grid_speed(f), settings_.gas);
+        const double* uj = u + std::size_t(j) * 5;
+        const double speed = sign * grid_speed(f);
+        FlowVector a;
+        if (nonlinear) { // the flux difference F(u + du) - F(u)
+            double perturbed[5];
+            for (int k = 0; k < 5; ++k)
+                perturbed[k] = uj[k] + du[k];
+            const FlowVector f1 =
+                physical_flux(primitive(perturbed, settings_.gas), unit, speed, settings_.gas);
+            const FlowVector f0 = physical_flux(to_primitive(q + std::size_t(j) * 5), unit, speed,
+                                                settings_.gas);
+            for (int k = 0; k < 5; ++k)
+                a[k] = f1[k] - f0[k];
+        } else {
+            a = physical_flux_jacobian_product(to_primitive(q + std::size_t(j) * 5), uj, du, unit,
+                                               speed, settings_.gas);
+        }
         const double dissipation = omega * face_lambda_[f];
         for (int k = 0; k < 5; ++k)
             sum[k] += 0.5 * area * (a[k] - dissipation * du[k]);
@@ -313,7 +331,7 @@ void FlowSolver::lusgs_solve(const double* u, const double* q, const std::vector
         double* d = &delta[std::size_t(i) * 5];
         for (int k = 0; k < 5; ++k)
             d[k] = (rhs[std::size_t(i) * 5 + k] - sum[k]) / diagonal_[i];
-        if (bound) limit_correction(u + std::size_t(i) * 5, d);
+        if (nonlinear) limit_correction(u + std::size_t(i) * 5, d);
     }
     for (Index i = owned - 1; i >= 0; --i) { // backward sweep (upper neighbours, owned only)
         double sum[5] = {};
@@ -325,7 +343,7 @@ void FlowSolver::lusgs_solve(const double* u, const double* q, const std::vector
         double* d = &delta[std::size_t(i) * 5];
         for (int k = 0; k < 5; ++k)
             d[k] -= sum[k] / diagonal_[i];
-        if (bound) limit_correction(u + std::size_t(i) * 5, d);
+        if (nonlinear) limit_correction(u + std::size_t(i) * 5, d);
     }
 }
 

@@ -147,7 +147,7 @@ class FlowSolver {
     bool second_order_now() const;
     void compute_lusgs_diagonal(double cfl);
     void lusgs_solve(const double* state, const double* primitives, const std::vector<double>& rhs,
-                     std::vector<double>& delta, bool bound) const;
+                     std::vector<double>& delta, bool nonlinear) const;
     ResidualReport newton_krylov_iterate(double cfl, double stop_below);
     void freeze_limiter_for_step();
     BoundaryKind boundary_of(Index marker) const;
