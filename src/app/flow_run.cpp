@@ -131,15 +131,17 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
     std::unique_ptr<TimeHistory> history;
     if (world.is_root()) {
         const std::string history_path = (folder / (paths.name + "_history.h5")).string();
+        // A run that continues another (restart at iteration or step > 0) continues its
+        // history; a new run, also one started from another run's flow, starts a new one.
+        const bool continues = first_iteration > 0 && std::filesystem::exists(history_path);
         history_file = std::make_unique<Hdf5File>(
-            history_path, paths.restart_file.empty() || !std::filesystem::exists(history_path)
-                              ? Hdf5Mode::create
-                              : Hdf5Mode::read_write);
+            history_path, continues ? Hdf5Mode::read_write : Hdf5Mode::create);
         history = std::make_unique<TimeHistory>(
             *history_file, "/history",
             std::vector<std::string>{"iteration", "time", "residual", "relative", "subiterations",
-                                     "residual_evaluations",
-                                     "cx", "cy", "cz", "cmx", "cmy", "cmz"});
+                                     "residual_evaluations", "cx", "cy", "cz", "cmx", "cmy",
+                                     "cmz"});
+        if (continues) history->keep_rows_before(double(first_iteration));
     }
     auto record = [&](long long iteration, double t, const ResidualReport& residual,
                       int subiterations, int evaluations) {

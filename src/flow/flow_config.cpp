@@ -68,7 +68,8 @@ FlowCase read_flow_case(const ConfigSection& root) {
         numerics.allow_only({"flux", "order", "limiter", "venkatakrishnan_k",
                              "freeze_limiter_after_orders", "lusgs_relaxation",
                              "first_order_iterations", "pseudo_time_solver", "krylov_iterations",
-                             "krylov_tolerance", "freeze_limiter_within_step"});
+                             "krylov_tolerance", "limiter_subiterations",
+                             "preconditioner_sweeps"});
         flow.flux = numerics.text("flux", flow.flux);
         try {
             numerical_flux(flow.flux);
@@ -92,10 +93,14 @@ FlowCase read_flow_case(const ConfigSection& root) {
         } catch (const Error& error) {
             numerics.fail("pseudo_time_solver", error.what());
         }
-        flow.freeze_limiter_within_step =
-            numerics.flag("freeze_limiter_within_step", flow.freeze_limiter_within_step);
+        flow.limiter_subiterations =
+            int(numerics.integer("limiter_subiterations", flow.limiter_subiterations));
         flow.krylov_iterations = int(numerics.integer("krylov_iterations", flow.krylov_iterations));
         if (flow.krylov_iterations < 1) numerics.fail("krylov_iterations", "must be at least 1");
+        flow.preconditioner_sweeps =
+            int(numerics.integer("preconditioner_sweeps", flow.preconditioner_sweeps));
+        if (flow.preconditioner_sweeps < 1)
+            numerics.fail("preconditioner_sweeps", "must be at least 1");
         flow.krylov_tolerance = numerics.number("krylov_tolerance", flow.krylov_tolerance);
         if (!(flow.krylov_tolerance > 0.0 && flow.krylov_tolerance < 1.0))
             numerics.fail("krylov_tolerance", "must lie between 0 and 1 (a relative residual drop)");

@@ -43,8 +43,9 @@ FlowSolver::FlowSolver(const Communicator& communicator, DistributedMesh& distri
 void FlowSolver::update_geometry_caches() {
     if (stencil_.offsets.size() != std::size_t(distributed_.mesh.owned_cell_count) + 1)
         stencil_ = node_stencil(distributed_.mesh);
-    lsq_ = least_squares_matrices(distributed_.mesh, stencil_);
+    compute_least_squares_coefficients(distributed_.mesh, stencil_);
     const Mesh& mesh = distributed_.mesh;
+    venkatakrishnan_scales_ = venkatakrishnan_scales(mesh, settings_.venkatakrishnan_k);
     face_area_.resize(mesh.face_count());
     face_unit_normal_.resize(mesh.face_count());
     for (Index f = 0; f < mesh.face_count(); ++f) {
@@ -109,10 +110,11 @@ void FlowSolver::compute_boundary_ghosts() {
 
 void FlowSolver::compute_gradients() {
     const Mesh& mesh = distributed_.mesh;
-    least_squares_gradients(mesh, stencil_, lsq_, primitives_, ghosts_, gradients_);
-    limit_gradients(mesh, stencil_, settings_.limiter, settings_.venkatakrishnan_k,
-                    reference_values_, primitives_, ghosts_, gradients_, &frozen_limiter_,
-                    limiter_frozen_);
+    const bool limit = settings_.limiter != Limiter::none && !limiter_frozen_;
+    least_squares_gradients(mesh, stencil_, primitives_, ghosts_, gradients_,
+                            limit ? &bounds_ : nullptr);
+    limit_gradients(mesh, settings_.limiter, venkatakrishnan_scales_, reference_values_,
+                    primitives_, bounds_, gradients_, &frozen_limiter_, limiter_frozen_);
     distributed_.cell_halo.exchange(gradients_, 15);
 }
 
@@ -233,11 +235,18 @@ ResidualReport FlowSolver::evaluate_residual(bool second_order) {
     return measure();
 }
 
-// Within a physical step the limiter keeps the values of the step's first sub-iteration
-// when so set: a limiter re-evaluated at every sub-iteration switches between cells and
-// stalls the sub-iterations near one order, and Newton needs a differentiable residual.
+// Within a physical step the limiter keeps, after the first few sub-iterations, the
+// values of the last of them: a limiter re-evaluated at every sub-iteration switches
+// between cells and stalls the sub-iterations near one order, and Newton needs a
+// differentiable residual. The price, on the Sod tube at 100 cells (a shock crossing
+// 0.37 cells per step, the worst case): L1 density error 5.75e-3 with the limiter
+// re-evaluated in every sub-iteration, 6.13e-3 frozen after the first, 5.86e-3 after
+// the second (limiter_subiterations: 2).
 void FlowSolver::freeze_limiter_for_step() {
-    if (time_step_ > 0.0 && settings_.freeze_limiter_within_step) limiter_frozen_ = true;
+    ++subiterations_in_step_;
+    if (time_step_ > 0.0 && settings_.limiter_subiterations > 0 &&
+        subiterations_in_step_ >= settings_.limiter_subiterations)
+        limiter_frozen_ = true;
 }
 
 bool FlowSolver::second_order_now() const {
@@ -290,7 +299,7 @@ void FlowSolver::compute_lusgs_diagonal(double cfl) {
 // it takes the exact product. Ghost cells are not swept (their corrections are lagged,
 // i.e. zero). u and q: the conservative and primitive states of the linearisation.
 void FlowSolver::lusgs_solve(const double* u, const double* q, const std::vector<double>& rhs,
-                             std::vector<double>& delta, bool nonlinear) const {
+                             std::vector<double>& delta, bool nonlinear, int sweeps) const {
     const Mesh& mesh = distributed_.mesh;
     const Index owned = mesh.owned_cell_count;
     const double omega = settings_.lusgs_relaxation;
@@ -344,6 +353,23 @@ void FlowSolver::lusgs_solve(const double* u, const double* q, const std::vector
         for (int k = 0; k < 5; ++k)
             d[k] -= sum[k] / diagonal_[i];
         if (nonlinear) limit_correction(u + std::size_t(i) * 5, d);
+    }
+    // Further symmetric Gauss-Seidel sweeps on (D + L + U) delta = rhs (linear only).
+    auto relax = [&](Index i) {
+        double sum[5] = {};
+        for (Index f : mesh.faces_of_cell(i)) {
+            if (f >= mesh.interior_face_count) continue;
+            const Index j = mesh.face_owner[f] == i ? mesh.face_neighbour[f] : mesh.face_owner[f];
+            if (j < owned) add_neighbour(i, f, j, sum);
+        }
+        for (int k = 0; k < 5; ++k)
+            delta[std::size_t(i) * 5 + k] = (rhs[std::size_t(i) * 5 + k] - sum[k]) / diagonal_[i];
+    };
+    for (int sweep = 1; sweep < sweeps && !nonlinear; ++sweep) {
+        for (Index i = 0; i < owned; ++i)
+            relax(i);
+        for (Index i = owned - 1; i >= 0; --i)
+            relax(i);
     }
 }
 
@@ -448,7 +474,8 @@ void FlowSolver::begin_physical_step(double dt) {
     time_step_ = dt;
     reference_residual_ = -1.0;
     // The limiter of this step is set at its first sub-iteration (see FlowSettings).
-    if (settings_.freeze_limiter_within_step) limiter_frozen_ = false;
+    if (settings_.limiter_subiterations > 0) limiter_frozen_ = false;
+    subiterations_in_step_ = 0;
 }
 
 void FlowSolver::set_limiter(std::vector<double> factors, bool frozen) {

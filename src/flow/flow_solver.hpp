@@ -39,13 +39,17 @@ struct FlowSettings {
     double venkatakrishnan_k = 5.0;
     // Freeze the limiter once the residual has fallen this many orders (<= 0: never).
     double freeze_limiter_after_orders = 0.0;
-    // Unsteady: the limiter of each physical step is the one of its first sub-iteration.
-    bool freeze_limiter_within_step = true;
+    // Unsteady: the limiter is evaluated in the first this many sub-iterations of each
+    // physical step, then kept for the rest of the step (<= 0: re-evaluated in every one).
+    // With 1, the step's discrete equations depend on U^n only, so every pseudo-time
+    // solver converges to the same U^(n+1).
+    int limiter_subiterations = 1;
     // Boundary condition of each marker: (marker name or prefix, condition).
     std::vector<std::pair<std::string, BoundaryKind>> boundaries;
     double lusgs_relaxation = 1.0; // omega >= 1 of the LU-SGS diagonal
     PseudoTimeSolver pseudo_time_solver = PseudoTimeSolver::lu_sgs;
     int krylov_iterations = 10;     // Newton-Krylov: GMRES iterations per Newton step at most
+    int preconditioner_sweeps = 1;  // symmetric Gauss-Seidel sweep pairs per preconditioning
     double krylov_tolerance = 0.05; // and the linear residual drop that ends them
     // Pseudo-iterations run first order before second order starts (a robust start from
     // a uniform flow, e.g. behind the missile's blunt base).
@@ -147,7 +151,7 @@ class FlowSolver {
     bool second_order_now() const;
     void compute_lusgs_diagonal(double cfl);
     void lusgs_solve(const double* state, const double* primitives, const std::vector<double>& rhs,
-                     std::vector<double>& delta, bool nonlinear) const;
+                     std::vector<double>& delta, bool nonlinear, int sweeps = 1) const;
     ResidualReport newton_krylov_iterate(double cfl, double stop_below);
     void freeze_limiter_for_step();
     BoundaryKind boundary_of(Index marker) const;
@@ -164,9 +168,9 @@ class FlowSolver {
     double reference_values_[5];
 
     GradientStencil stencil_;
-    std::vector<double> state_, primitives_, gradients_, ghosts_, residual_, lsq_;
+    std::vector<double> state_, primitives_, gradients_, ghosts_, residual_;
     std::vector<double> face_lambda_, frozen_limiter_;
-    std::vector<double> face_area_, diagonal_, pseudo_time_term_;
+    std::vector<double> face_area_, diagonal_, pseudo_time_term_, bounds_, venkatakrishnan_scales_;
     std::vector<Vec3> face_unit_normal_;
     bool limiter_frozen_ = false, second_order_ = false;
     long long iterations_ = 0;
@@ -180,6 +184,7 @@ class FlowSolver {
     std::vector<double> volume_n_, volume_nm1_, state_n_, state_nm1_;
     double time_step_ = 0.0;
     long long physical_step_ = 0;
+    int subiterations_in_step_ = 0;
 };
 
 } // namespace spinflex

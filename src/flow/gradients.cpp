@@ -26,81 +26,95 @@ GradientStencil node_stencil(const Mesh& mesh) {
                 if (mesh.node_cells[k] != c) around.push_back(mesh.node_cells[k]);
         std::sort(around.begin(), around.end());
         around.erase(std::unique(around.begin(), around.end()), around.end());
-        stencil.cells.insert(stencil.cells.end(), around.begin(), around.end());
-        stencil.offsets.push_back(Index(stencil.cells.size()));
+        stencil.members.insert(stencil.members.end(), around.begin(), around.end());
+        for (Index f : mesh.faces_of_cell(c))
+            if (mesh.face_neighbour[f] < 0)
+                stencil.members.push_back(-1 - (f - mesh.interior_face_count));
+        stencil.offsets.push_back(Index(stencil.members.size()));
     }
     return stencil;
 }
 
 namespace {
+Vec3 member_offset(const Mesh& mesh, Index c, Index member) {
+    const Vec3& x = member >= 0 ? mesh.cell_centroid[member]
+                                : mesh.face_centroid[mesh.interior_face_count - 1 - member];
+    return x - mesh.cell_centroid[c];
+}
+} // namespace
 
-// Calls visit(offset d, values) for every stencil member of cell c: the node
-// neighbours, then the ghost states of the cell's boundary faces.
-template <class Visit>
-void for_each_neighbour(const Mesh& mesh, const GradientStencil& stencil, Index c,
-                        const std::vector<double>& q, const std::vector<double>& ghosts,
-                        Visit&& visit) {
-    const Vec3& x = mesh.cell_centroid[c];
-    for (Index k = stencil.offsets[c]; k < stencil.offsets[c + 1]; ++k) {
-        const Index other = stencil.cells[k];
-        visit(mesh.cell_centroid[other] - x, q.empty() ? nullptr : &q[std::size_t(other) * 5]);
-    }
-    for (Index f : mesh.faces_of_cell(c)) {
-        if (mesh.face_neighbour[f] >= 0) continue;
-        visit(mesh.face_centroid[f] - x,
-              ghosts.empty() ? nullptr : &ghosts[std::size_t(f - mesh.interior_face_count) * 5]);
+void compute_least_squares_coefficients(const Mesh& mesh, GradientStencil& stencil) {
+    stencil.coefficients.assign(stencil.members.size() * 3, 0.0f);
+    for (Index c = 0; c < mesh.owned_cell_count; ++c) {
+        Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+        for (Index k = stencil.offsets[c]; k < stencil.offsets[c + 1]; ++k) {
+            const Vec3 d = member_offset(mesh, c, stencil.members[k]);
+            const Eigen::Vector3d e(d.x, d.y, d.z);
+            M += e * e.transpose() / e.squaredNorm();
+        }
+        // A degenerate stencil (all members in a plane) gets a zero gradient: first order there.
+        Eigen::Matrix3d inverse;
+        bool invertible = false;
+        double determinant = 0.0;
+        M.computeInverseAndDetWithCheck(inverse, determinant, invertible,
+                                        1e-12 * std::pow(M.trace() / 3.0, 3));
+        if (!invertible || !inverse.allFinite()) continue;
+        for (Index k = stencil.offsets[c]; k < stencil.offsets[c + 1]; ++k) {
+            const Vec3 d = member_offset(mesh, c, stencil.members[k]);
+            const Eigen::Vector3d e(d.x, d.y, d.z);
+            const Eigen::Vector3d coefficient = inverse * e / e.squaredNorm();
+            for (int i = 0; i < 3; ++i)
+                stencil.coefficients[std::size_t(k) * 3 + i] = float(coefficient[i]);
+        }
     }
 }
 
-} // namespace
-
-std::vector<double> least_squares_matrices(const Mesh& mesh, const GradientStencil& stencil) {
-    std::vector<double> inverse(std::size_t(mesh.owned_cell_count) * 9, 0.0);
-    const std::vector<double> none;
-    for (Index c = 0; c < mesh.owned_cell_count; ++c) {
-        Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
-        for_each_neighbour(mesh, stencil, c, none, none, [&](const Vec3& d, const double*) {
-            const Eigen::Vector3d e(d.x, d.y, d.z);
-            M += e * e.transpose() / e.squaredNorm();
-        });
-        // A degenerate stencil (all neighbours in a plane) gets a zero gradient: first order there.
-        Eigen::Matrix3d Minv;
-        bool invertible = false;
-        double determinant = 0.0;
-        M.computeInverseAndDetWithCheck(Minv, determinant, invertible,
-                                        1e-12 * std::pow(M.trace() / 3.0, 3));
-        if (!invertible || !Minv.allFinite()) Minv.setZero();
-        for (int k = 0; k < 9; ++k)
-            inverse[std::size_t(c) * 9 + k] = Minv.data()[k];
-    }
-    return inverse;
+std::vector<double> venkatakrishnan_scales(const Mesh& mesh, double K) {
+    std::vector<double> scales(mesh.owned_cell_count);
+    for (Index c = 0; c < mesh.owned_cell_count; ++c)
+        scales[c] = K * K * K * mesh.cell_volume[c]; // (K h)^3 with h^3 = V
+    return scales;
 }
 
 void least_squares_gradients(const Mesh& mesh, const GradientStencil& stencil,
-                             const std::vector<double>& inverse, const std::vector<double>& q,
-                             const std::vector<double>& ghosts, std::vector<double>& gradients) {
+                             const std::vector<double>& q, const std::vector<double>& ghosts,
+                             std::vector<double>& gradients, std::vector<double>* bounds) {
     gradients.assign(std::size_t(mesh.cell_count()) * 15, 0.0);
+    if (bounds) bounds->resize(std::size_t(mesh.owned_cell_count) * 10);
+    const float* coefficients = stencil.coefficients.data();
     for (Index c = 0; c < mesh.owned_cell_count; ++c) {
-        double b[5][3] = {};
+        double g[5][3] = {};
         const double* qc = &q[std::size_t(c) * 5];
-        for_each_neighbour(mesh, stencil, c, q, ghosts, [&](const Vec3& d, const double* qn) {
-            const double w = 1.0 / dot(d, d);
+        double low[5], high[5];
+        for (int k = 0; k < 5; ++k)
+            low[k] = high[k] = qc[k];
+        for (Index m = stencil.offsets[c]; m < stencil.offsets[c + 1]; ++m) {
+            const Index member = stencil.members[m];
+            const double* qn = member >= 0 ? &q[std::size_t(member) * 5]
+                                           : &ghosts[std::size_t(-1 - member) * 5];
+            const double cx = coefficients[3 * m], cy = coefficients[3 * m + 1],
+                         cz = coefficients[3 * m + 2];
             for (int k = 0; k < 5; ++k) {
-                const double dq = w * (qn[k] - qc[k]);
-                b[k][0] += dq * d.x, b[k][1] += dq * d.y, b[k][2] += dq * d.z;
+                const double dq = qn[k] - qc[k];
+                g[k][0] += cx * dq, g[k][1] += cy * dq, g[k][2] += cz * dq;
+                low[k] = std::min(low[k], qn[k]), high[k] = std::max(high[k], qn[k]);
             }
-        });
-        const double* m = &inverse[std::size_t(c) * 9]; // column-major 3x3
+        }
+        double* out = &gradients[std::size_t(c) * 15];
         for (int k = 0; k < 5; ++k)
             for (int i = 0; i < 3; ++i)
-                gradients[std::size_t(c) * 15 + 3 * k + i] =
-                    m[i] * b[k][0] + m[3 + i] * b[k][1] + m[6 + i] * b[k][2];
+                out[3 * k + i] = g[k][i];
+        if (bounds) {
+            double* b = &(*bounds)[std::size_t(c) * 10];
+            for (int k = 0; k < 5; ++k)
+                b[k] = low[k], b[5 + k] = high[k];
+        }
     }
 }
 
-void limit_gradients(const Mesh& mesh, const GradientStencil& stencil, Limiter limiter, double K,
+void limit_gradients(const Mesh& mesh, Limiter limiter, const std::vector<double>& scales,
                      const double* reference, const std::vector<double>& q,
-                     const std::vector<double>& ghosts, std::vector<double>& gradients,
+                     const std::vector<double>& bounds, std::vector<double>& gradients,
                      std::vector<double>* frozen, bool use_frozen) {
     if (limiter == Limiter::none) return;
     if (frozen && frozen->size() != std::size_t(mesh.owned_cell_count) * 5)
@@ -114,18 +128,11 @@ void limit_gradients(const Mesh& mesh, const GradientStencil& stencil, Limiter l
             continue;
         }
         const double* qc = &q[std::size_t(c) * 5];
-        double low[5], high[5];
-        for (int k = 0; k < 5; ++k)
-            low[k] = high[k] = qc[k];
-        for_each_neighbour(mesh, stencil, c, q, ghosts, [&](const Vec3&, const double* qn) {
-            for (int k = 0; k < 5; ++k)
-                low[k] = std::min(low[k], qn[k]), high[k] = std::max(high[k], qn[k]);
-        });
-        const double h = std::cbrt(mesh.cell_volume[c]);
-        const double kh3 = std::pow(K * h, 3);
+        const double* low = &bounds[std::size_t(c) * 10];
+        const double* high = low + 5;
         for (int k = 0; k < 5; ++k) {
             double factor = 1.0;
-            const double epsilon2 = kh3 * reference[k] * reference[k];
+            const double epsilon2 = scales[c] * reference[k] * reference[k];
             for (Index f : mesh.faces_of_cell(c)) {
                 const Vec3 d = mesh.face_centroid[f] - mesh.cell_centroid[c];
                 const double d2 = g[3 * k] * d.x + g[3 * k + 1] * d.y + g[3 * k + 2] * d.z;

@@ -16,29 +16,40 @@ namespace spinflex {
 enum class Limiter { venkatakrishnan, barth_jespersen, none };
 Limiter limiter_from_name(const std::string& name);
 
-// Cells sharing a node with each owned cell (CSR), built once.
+// The members of each owned cell's stencil (CSR): the cells sharing a node with it
+// (member >= 0) and its boundary faces (member = -1 - b for boundary face b, whose ghost
+// state sits at the face centroid). The topology is built once; the coefficients c_m =
+// M^-1 w_m d_m (M = sum w d d^T, w = 1/|d|^2, d from the cell centroid to the member),
+// 3 per member, whenever the geometry changes: the gradient is sum c_m (q_m - q_c).
+// Stored as float (12 bytes per member, about 55 members per tetrahedron): the gradient
+// is then exact to 1e-7 relative, far below the discretisation error, and the stencil
+// pass, the most expensive of a residual, reads half the bytes.
 struct GradientStencil {
-    std::vector<Index> offsets{0}, cells;
+    std::vector<Index> offsets{0}, members;
+    std::vector<float> coefficients;
 };
 GradientStencil node_stencil(const Mesh& mesh);
+void compute_least_squares_coefficients(const Mesh& mesh, GradientStencil& stencil);
 
-// The 3x3 least-squares matrices of the owned cells, inverted (9 values per cell).
-std::vector<double> least_squares_matrices(const Mesh& mesh, const GradientStencil& stencil);
+// (K h)^3 of each owned cell, h = V^(1/3): Venkatakrishnan's epsilon^2 over the squared
+// reference value of a variable. Geometry only; recomputed when the mesh moves.
+std::vector<double> venkatakrishnan_scales(const Mesh& mesh, double venkatakrishnan_k);
 
 // Primitive variables as 5 doubles per cell: rho, u, v, w, p.
 // gradients: 15 doubles per cell (variable-major: d/dx, d/dy, d/dz of each variable).
+// bounds (when not null): the least and largest value of each variable over the cell
+// and its stencil, 10 doubles per owned cell (min[5], max[5]) -- what the limiter
+// needs, gathered in the same pass over the stencil.
 void least_squares_gradients(const Mesh& mesh, const GradientStencil& stencil,
-                             const std::vector<double>& inverse_matrices,
                              const std::vector<double>& primitives,
                              const std::vector<double>& boundary_ghosts,
-                             std::vector<double>& gradients);
+                             std::vector<double>& gradients, std::vector<double>* bounds);
 
-// Limits the gradients of the owned cells in place. epsilon_squared_scale: (K h)^3
-// times the squared reference value of each variable (Venkatakrishnan).
-void limit_gradients(const Mesh& mesh, const GradientStencil& stencil, Limiter limiter,
-                     double venkatakrishnan_k, const double* reference_values,
-                     const std::vector<double>& primitives,
-                     const std::vector<double>& boundary_ghosts, std::vector<double>& gradients,
+// Limits the gradients of the owned cells in place, from the bounds of
+// least_squares_gradients (or the frozen factors when use_frozen).
+void limit_gradients(const Mesh& mesh, Limiter limiter, const std::vector<double>& scales,
+                     const double* reference_values, const std::vector<double>& primitives,
+                     const std::vector<double>& bounds, std::vector<double>& gradients,
                      std::vector<double>* frozen_factors, bool use_frozen);
 
 } // namespace spinflex

@@ -60,7 +60,8 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below) 
         std::vector<double> rhs(in.size());
         for (std::size_t e = 0; e < in.size(); ++e)
             rhs[e] = in[e] / weight[e];
-        lusgs_solve(base_state.data(), base_primitives.data(), rhs, correction, false);
+        lusgs_solve(base_state.data(), base_primitives.data(), rhs, correction, false,
+                    settings_.preconditioner_sweeps);
     };
 
     const bool frozen_before = limiter_frozen_;

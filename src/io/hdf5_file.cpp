@@ -142,6 +142,21 @@ void select_rows(hid_t space, std::span<const std::int64_t> rows, std::size_t co
 }
 } // namespace
 
+namespace {
+// The order that sorts `rows` ascending. HDF5 turns an unsorted point selection in
+// MPI-IO into a permutation built with one memmove per point (quadratic: 24 s for the
+// 81 478-cell missile state on one rank); sorted, the same write takes milliseconds.
+std::vector<std::size_t> ascending_order(std::span<const std::int64_t> rows) {
+    std::vector<std::size_t> order(rows.size());
+    for (std::size_t i = 0; i < order.size(); ++i)
+        order[i] = i;
+    if (!std::is_sorted(rows.begin(), rows.end()))
+        std::sort(order.begin(), order.end(),
+                  [&](std::size_t a, std::size_t b) { return rows[a] < rows[b]; });
+    return order;
+}
+} // namespace
+
 template <class T>
 void Hdf5File::write_rows(const std::string& name, std::size_t global_rows, std::size_t columns,
                           std::span<const std::int64_t> rows, std::span<const T> data) const {
@@ -152,13 +167,21 @@ void Hdf5File::write_rows(const std::string& name, std::size_t global_rows, std:
                               H5P_DEFAULT, H5P_DEFAULT),
                    H5Dclose);
     if (set.get() < 0) fail("cannot create dataset " + name);
-    select_rows(space.get(), rows, columns);
+    const std::vector<std::size_t> order = ascending_order(rows);
+    std::vector<std::int64_t> sorted_rows(rows.size());
+    std::vector<T> sorted_data(rows.size() * columns);
+    for (std::size_t i = 0; i < order.size(); ++i) {
+        sorted_rows[i] = rows[order[i]];
+        for (std::size_t k = 0; k < columns; ++k)
+            sorted_data[i * columns + k] = data[order[i] * columns + k];
+    }
+    select_rows(space.get(), sorted_rows, columns);
     const hsize_t count = rows.size() * columns;
     Hdf5Handle memory(H5Screate_simple(1, &count, nullptr), H5Sclose);
     if (rows.empty()) H5Sselect_none(memory.get());
     Hdf5Handle transfer(parallel_ ? collective_transfer() : H5Pcreate(H5P_DATASET_XFER), H5Pclose);
     if (H5Dwrite(set.get(), native_type<T>(), memory.get(), space.get(), transfer.get(),
-                 data.data()) < 0)
+                 sorted_data.data()) < 0)
         fail("cannot write dataset " + name);
 }
 
@@ -174,15 +197,23 @@ std::vector<T> Hdf5File::read_rows(const std::string& name,
     for (std::int64_t row : rows)
         if (row < 0 || hsize_t(row) >= dims[0])
             fail("row " + std::to_string(row) + " out of range in " + name);
-    select_rows(space.get(), rows, columns);
-    std::vector<T> data(rows.size() * columns);
-    const hsize_t count = data.size();
+    const std::vector<std::size_t> order = ascending_order(rows);
+    std::vector<std::int64_t> sorted_rows(rows.size());
+    for (std::size_t i = 0; i < order.size(); ++i)
+        sorted_rows[i] = rows[order[i]];
+    select_rows(space.get(), sorted_rows, columns);
+    std::vector<T> sorted_data(rows.size() * columns);
+    const hsize_t count = sorted_data.size();
     Hdf5Handle memory(H5Screate_simple(1, &count, nullptr), H5Sclose);
     if (rows.empty()) H5Sselect_none(memory.get());
     Hdf5Handle transfer(parallel_ ? collective_transfer() : H5Pcreate(H5P_DATASET_XFER), H5Pclose);
     if (H5Dread(set.get(), native_type<T>(), memory.get(), space.get(), transfer.get(),
-                data.data()) < 0)
+                sorted_data.data()) < 0)
         fail("cannot read dataset " + name);
+    std::vector<T> data(sorted_data.size());
+    for (std::size_t i = 0; i < order.size(); ++i)
+        for (std::size_t k = 0; k < columns; ++k)
+            data[order[i] * columns + k] = sorted_data[i * columns + k];
     return data;
 }
 

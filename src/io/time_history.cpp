@@ -52,6 +52,21 @@ void TimeHistory::append(std::span<const double> row) {
     file_.flush();
 }
 
+void TimeHistory::keep_rows_before(double first) {
+    if (rows_ == 0) return;
+    std::size_t columns = 0;
+    const std::vector<double> values = read_history(file_, name_, columns);
+    std::size_t keep = 0;
+    while (keep < rows_ && values[keep * columns_] < first)
+        ++keep;
+    if (keep == rows_) return;
+    Hdf5Handle set(H5Dopen2(file_.id(), name_.c_str(), H5P_DEFAULT), H5Dclose);
+    const hsize_t dims[2] = {keep, columns_};
+    if (H5Dset_extent(set.get(), dims) < 0) throw Error(file_.path() + ": cannot shorten " + name_);
+    rows_ = keep;
+    file_.flush();
+}
+
 std::vector<double> read_history(const Hdf5File& file, const std::string& name,
                                  std::size_t& columns) {
     const auto shape = file.shape(name);

@@ -18,6 +18,9 @@ class TimeHistory {
     TimeHistory(const Hdf5File& file, const std::string& name,
                 const std::vector<std::string>& columns);
     void append(std::span<const double> row);
+    // Keeps the rows whose first column is below `first` (a restart from an earlier
+    // checkpoint than the history's end drops the rows it will write again).
+    void keep_rows_before(double first);
     std::size_t rows() const { return rows_; }
 
   private:
