@@ -143,6 +143,9 @@ check "spinning wedge, 2 more after a restart" "${mpirun[@]}" -np 2 "$spinflex" 
 check_output "restart continues at step 2" "$work/out.txt" "restarted from .*/step 2, t = 4e-05"
 check "unsteady restart continues bit for bit (U^n)" h5diff "$work/flow/spin_full_checkpoint.h5" "$work/flow/spin_second_checkpoint.h5" /fields/state /fields/state
 check "unsteady restart continues bit for bit (U^n-1)" h5diff "$work/flow/spin_full_checkpoint.h5" "$work/flow/spin_second_checkpoint.h5" /fields/state_n /fields/state_n
+spin_case spin_full 4 "$work/flow/spin_restart_from.h5"
+check "a run restarted from its own earlier checkpoint" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_full.yaml"
+check "keeps one history row per step (steps 2, 3 replaced, not repeated)" bash -c "h5ls '$work/flow/spin_full_history.h5/history' | grep -q '{4/Inf, 12}'"
 sed -i 's/time_step: 2.0e-5/time_step: 3.0e-5/' "$work/spin_second.yaml"
 check "a restart with another time step is refused" expect_exit 1 "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_second.yaml"
 check_output "naming both steps" "$work/err.txt" "written with time step 2e-05 s, but this case has 3e-05 s"

@@ -15,6 +15,15 @@ numerics:
   flux: ausm_plus
   order: 2
   limiter: venkatakrishnan
+  # Sub-iterations: Newton steps, each solved by GMRES (at most 10 iterations, 0.05 drop)
+  # preconditioned by 3 symmetric Gauss-Seidel sweeps; the limiter is frozen within a
+  # step. 3 Newton steps (32 residual evaluations, 1.7 s on 2 ranks) give 3.3-3.6
+  # orders at this step; LU-SGS alone (pseudo_time_solver: lu_sgs, cfl: 20) needs about
+  # 50 iterations for 3 orders, in about the same time (scripts/bench-flow.sh).
+  pseudo_time_solver: newton_krylov
+  krylov_iterations: 10
+  krylov_tolerance: 0.05
+  preconditioner_sweeps: 3
 boundaries:
   wall: slip_wall
   farfield: farfield
@@ -22,7 +31,7 @@ time:
   mode: unsteady
   time_step: 2.0e-4          # s (0.36 deg of roll per step)
   steps: 20
-  cfl: 20
+  cfl: 1000
   max_subiterations: 20
   subiteration_drop_orders: 3
 motion:

@@ -171,6 +171,7 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
         const double target = std::pow(10.0, -time.residual_drop_orders);
         ResidualReport residual;
         long long iteration = first_iteration, completed = first_iteration;
+        long long last_logged = first_iteration - 1;
         auto last = Clock::now();
         for (; iteration < first_iteration + time.max_iterations; ++iteration) {
             last_good = solver.state();
@@ -192,10 +193,9 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
             if (iteration % paths.progress_every == 0 || done) {
                 const double per_iteration =
                     std::chrono::duration<double>(Clock::now() - last).count() /
-                    (iteration % paths.progress_every == 0 && iteration > first_iteration
-                         ? paths.progress_every
-                         : 1);
+                    double(std::max(1LL, iteration - last_logged));
                 last = Clock::now();
+                last_logged = iteration;
                 log("[%8.2f s] iter %6lld  res %.3e (%6.2f orders)  CX %+.5f  CY %+.5f  CZ %+.5f  "
                     "Cm_y %+.5f  "
                     "%.3f s/iter  ETA %.0f s\n",

@@ -397,7 +397,7 @@ void FlowSolver::limit_correction(const double* u, double* du) const {
     }
     if (factor == 1.0) return;
     for (int k = 0; k < 5; ++k)
-        du[k] *= factor;
+        du[k] = factor == 0.0 ? 0.0 : du[k] * factor; // (a NaN times 0 stays NaN)
 }
 
 ResidualReport FlowSolver::explicit_step(double cfl) {

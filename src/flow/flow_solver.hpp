@@ -123,6 +123,7 @@ class FlowSolver {
 
     // Restarts: what a checkpoint needs beyond the state to continue a run bit for bit.
     long long iteration_count() const { return iterations_; }
+    long long krylov_fallbacks() const { return krylov_fallbacks_; }
     void set_iteration_count(long long count) { iterations_ = count; }
     bool limiter_frozen() const { return limiter_frozen_; }
     // 5 limiter factors per owned cell (empty before the first limited residual).
@@ -185,6 +186,7 @@ class FlowSolver {
     double time_step_ = 0.0;
     long long physical_step_ = 0;
     int subiterations_in_step_ = 0;
+    long long krylov_fallbacks_ = 0; // Newton-Krylov iterations that fell back to LU-SGS
 };
 
 } // namespace spinflex

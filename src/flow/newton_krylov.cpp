@@ -72,7 +72,15 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below) 
         const double size = scaled_norm(correction.data());
         out.assign(in.size(), 0.0);
         if (size == 0.0) return;
-        const double epsilon = 1e-7 * (1.0 + state_norm) / size;
+        // The usual sqrt(machine epsilon) step, but no entry may change by more than 1e-5
+        // of its own value (a cell near vacuum behind the base would turn negative).
+        double largest_ratio = 0.0;
+        for (std::size_t e = 0; e < owned * 5; ++e)
+            if (e % 5 == 0 || e % 5 == 4)
+                largest_ratio = std::max(largest_ratio, std::abs(correction[e] / base_state[e]));
+        largest_ratio = communicator_.max(largest_ratio);
+        double epsilon = 1e-7 * (1.0 + state_norm) / size;
+        if (largest_ratio > 0.0) epsilon = std::min(epsilon, 1e-5 / largest_ratio);
         for (std::size_t e = 0; e < owned * 5; ++e)
             state_[e] = base_state[e] + epsilon * correction[e];
         spatial_residual(second);
@@ -89,6 +97,18 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below) 
     freeze_limiter_for_step();
 
     precondition(linear.solution, correction);
+    bool finite = true;
+    for (double v : correction)
+        finite = finite && std::isfinite(v);
+    if (communicator_.any(!finite)) {
+        // A Krylov step that is not finite (a product through an unphysical state):
+        // this iteration falls back to the bounded LU-SGS update.
+        std::vector<double> rhs(base_residual.size());
+        for (std::size_t e = 0; e < rhs.size(); ++e)
+            rhs[e] = -base_residual[e];
+        lusgs_solve(base_state.data(), base_primitives.data(), rhs, correction, true);
+        ++krylov_fallbacks_;
+    }
     state_ = base_state;
     for (std::size_t i = 0; i < owned; ++i) {
         limit_correction(&state_[5 * i], &correction[5 * i]);
