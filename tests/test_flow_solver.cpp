@@ -307,7 +307,8 @@ namespace {
 
 // The Sod tube of `cells` cells integrated with dual time to t = 0.2 with the given
 // pseudo-time solver, each step converged `orders` orders; returns the global state.
-std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, int& most) {
+std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, int& most,
+                             const std::string& preconditioner = "scalar") {
     const std::string path = output_dir() + "/tube_" + std::to_string(cells) + ".su2";
     if (world().is_root()) test::write_box_su2(path, cells, 1, 1, 1.0, 0.02, 0.02);
     world().barrier();
@@ -318,6 +319,7 @@ std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, 
     settings.pseudo_time_solver = pseudo;
     settings.krylov_iterations = 20;
     settings.krylov_tolerance = 1e-3;
+    settings.preconditioner = preconditioner;
     settings.boundaries = {{"xmin", BoundaryKind::supersonic_outflow},
                            {"xmax", BoundaryKind::supersonic_outflow},
                            {"sides", BoundaryKind::symmetry}};
@@ -361,6 +363,15 @@ TEST(FlowSolver, NewtonKrylovAndLuSgsSolveTheSameUnsteadyEquations) {
                     most_lusgs, most_newton, difference);
     EXPECT_LT(difference, 1e-6);
     EXPECT_LT(most_newton, most_lusgs);
+    // The block ILU preconditioner (exact first-order Roe Jacobian) changes the path only.
+    int most_block = 0;
+    const auto block = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_block, "block_ilu");
+    if (world().is_root())
+        std::printf("[ info ] Sod, block preconditioner: at most %d Newton steps; differs by "
+                    "%.2e\n",
+                    most_block, max_relative_difference(block, lusgs));
+    EXPECT_LT(max_relative_difference(block, lusgs), 1e-6);
+    EXPECT_LT(most_block, most_lusgs);
     // 1 rank vs 2 ranks: the same equations, solved to 8 orders on either.
     const auto serial = compare_with_serial("sod_newton", newton);
     if (!serial.empty()) {
@@ -368,46 +379,49 @@ TEST(FlowSolver, NewtonKrylovAndLuSgsSolveTheSameUnsteadyEquations) {
     }
 }
 
-TEST(FlowSolver, NewtonKrylovConvergesTheWedge) {
+TEST(FlowSolver, NewtonKrylovConvergesTheWedgeWithEveryPreconditioner) {
     DistributedMesh distributed = distribute_mesh(world(), test::mesh("wedge.msh"));
     GasModel gas;
-    FlowSettings settings;
-    settings.freestream = freestream_of(2.5, 1e5, 300.0, 0.0, 0.0, gas);
-    settings.flux = "roe";
-    settings.pseudo_time_solver = PseudoTimeSolver::newton_krylov;
-    settings.krylov_iterations = 20;
-    settings.freeze_limiter_after_orders = 3.0;
-    settings.boundaries = {{"wall", BoundaryKind::slip_wall},
-                           {"inflow", BoundaryKind::supersonic_inflow},
-                           {"top", BoundaryKind::farfield},
-                           {"outflow", BoundaryKind::supersonic_outflow},
-                           {"symmetry", BoundaryKind::symmetry}};
-    FlowSolver solver(world(), distributed, settings);
-    ResidualReport report;
-    int steps = 0, evaluations = 0;
-    for (; steps < 200; ++steps) {
-        report = solver.iterate(std::min(1e4, 5.0 * std::pow(2.0, steps)), 1e-10);
-        evaluations += report.residual_evaluations;
-        if (report.relative < 1e-10) break;
+    for (const char* preconditioner : {"scalar", "block_sgs", "block_ilu"}) {
+        FlowSettings settings;
+        settings.freestream = freestream_of(2.5, 1e5, 300.0, 0.0, 0.0, gas);
+        settings.flux = "roe";
+        settings.pseudo_time_solver = PseudoTimeSolver::newton_krylov;
+        settings.krylov_iterations = 20;
+        settings.preconditioner = preconditioner;
+        settings.freeze_limiter_after_orders = 3.0;
+        settings.boundaries = {{"wall", BoundaryKind::slip_wall},
+                               {"inflow", BoundaryKind::supersonic_inflow},
+                               {"top", BoundaryKind::farfield},
+                               {"outflow", BoundaryKind::supersonic_outflow},
+                               {"symmetry", BoundaryKind::symmetry}};
+        FlowSolver solver(world(), distributed, settings);
+        ResidualReport report;
+        int steps = 0, evaluations = 0;
+        for (; steps < 200; ++steps) {
+            report = solver.iterate(std::min(1e4, 5.0 * std::pow(2.0, steps)), 1e-10);
+            evaluations += report.residual_evaluations;
+            if (report.relative < 1e-10) break;
+        }
+        const Mesh& mesh = distributed.mesh;
+        std::vector<double> sums{0.0, 0.0};
+        for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
+            if (mesh.marker_names[mesh.face_marker[f]] != "wall" || mesh.face_centroid[f].x < 0.9)
+                continue;
+            sums[0] +=
+                primitive(&solver.state()[std::size_t(mesh.face_owner[f]) * 5], gas).pressure;
+            sums[1] += 1.0;
+        }
+        world().sum_in_place(sums);
+        const double ratio = sums[0] / sums[1] / settings.freestream.pressure;
+        if (world().is_root())
+            std::printf("[ info ] wedge, Newton-Krylov, %s preconditioner: %.1f orders in %d "
+                        "Newton steps, %d residual evaluations; plateau p2/p1 = %.4f (exact "
+                        "1.8639)\n",
+                        preconditioner, -std::log10(report.relative), steps, evaluations, ratio);
+        EXPECT_LT(report.relative, 1e-10) << preconditioner;
+        EXPECT_NEAR(ratio, 1.8639, 0.01 * 1.8639) << preconditioner;
     }
-    if (world().is_root())
-        std::printf("[ info ] wedge, Newton-Krylov: %.1f orders in %d Newton steps, %d residual "
-                    "evaluations\n",
-                    -std::log10(report.relative), steps, evaluations);
-    EXPECT_LT(report.relative, 1e-10);
-    const Mesh& mesh = distributed.mesh;
-    std::vector<double> sums{0.0, 0.0};
-    for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
-        if (mesh.marker_names[mesh.face_marker[f]] != "wall" || mesh.face_centroid[f].x < 0.9)
-            continue;
-        sums[0] += primitive(&solver.state()[std::size_t(mesh.face_owner[f]) * 5], gas).pressure;
-        sums[1] += 1.0;
-    }
-    world().sum_in_place(sums);
-    const double ratio = sums[0] / sums[1] / settings.freestream.pressure;
-    if (world().is_root())
-        std::printf("[ info ] wedge, Newton-Krylov: plateau p2/p1 = %.4f (exact 1.8639)\n", ratio);
-    EXPECT_NEAR(ratio, 1.8639, 0.01 * 1.8639);
 }
 
 TEST(FlowSolver, ForcesAndGeneralizedForcesOfAUniformPressure) {

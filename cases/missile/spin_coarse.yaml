@@ -15,15 +15,16 @@ numerics:
   flux: ausm_plus
   order: 2
   limiter: venkatakrishnan
-  # Sub-iterations: Newton steps, each solved by GMRES (at most 10 iterations, 0.05 drop)
-  # preconditioned by 3 symmetric Gauss-Seidel sweeps; the limiter is frozen within a
-  # step. 3 Newton steps (32 residual evaluations, 1.7 s on 2 ranks) give 3.3-3.6
-  # orders at this step; LU-SGS alone (pseudo_time_solver: lu_sgs, cfl: 20) needs about
-  # 50 iterations for 3 orders, in about the same time (scripts/bench-flow.sh).
+  # Sub-iterations: Newton steps, each solved by GMRES (at most 8 iterations, 0.03 drop)
+  # preconditioned by the block ILU(0) factors of the exact first-order AUSM+ Jacobian;
+  # the limiter is frozen within a step. 3 Newton steps (28 residual evaluations, about
+  # 1 s on 2 ranks) give 3.2-3.8 orders at this step; LU-SGS alone
+  # (pseudo_time_solver: lu_sgs, cfl: 20) needs about 50 iterations, 1.5 s
+  # (scripts/bench-flow.sh).
   pseudo_time_solver: newton_krylov
-  krylov_iterations: 10
-  krylov_tolerance: 0.05
-  preconditioner_sweeps: 3
+  krylov_iterations: 8
+  krylov_tolerance: 0.03
+  preconditioner: block_ilu
 boundaries:
   wall: slip_wall
   farfield: farfield

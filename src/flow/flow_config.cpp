@@ -69,7 +69,7 @@ FlowCase read_flow_case(const ConfigSection& root) {
                              "freeze_limiter_after_orders", "lusgs_relaxation",
                              "first_order_iterations", "pseudo_time_solver", "krylov_iterations",
                              "krylov_tolerance", "limiter_subiterations",
-                             "preconditioner_sweeps"});
+                             "preconditioner_sweeps", "preconditioner"});
         flow.flux = numerics.text("flux", flow.flux);
         try {
             numerical_flux(flow.flux);
@@ -97,6 +97,11 @@ FlowCase read_flow_case(const ConfigSection& root) {
             int(numerics.integer("limiter_subiterations", flow.limiter_subiterations));
         flow.krylov_iterations = int(numerics.integer("krylov_iterations", flow.krylov_iterations));
         if (flow.krylov_iterations < 1) numerics.fail("krylov_iterations", "must be at least 1");
+        flow.preconditioner = numerics.text("preconditioner", flow.preconditioner);
+        if (flow.preconditioner != "scalar" && flow.preconditioner != "block_sgs" &&
+            flow.preconditioner != "block_ilu")
+            numerics.fail("preconditioner", "unknown preconditioner '" + flow.preconditioner +
+                                                "' (valid: scalar, block_sgs, block_ilu)");
         flow.preconditioner_sweeps =
             int(numerics.integer("preconditioner_sweeps", flow.preconditioner_sweeps));
         if (flow.preconditioner_sweeps < 1)

@@ -16,6 +16,8 @@
 #include "flow/gradients.hpp"
 #include "partition/distributed_mesh.hpp"
 
+#include <Eigen/Core>
+
 #include <functional>
 #include <string>
 #include <utility>
@@ -50,6 +52,10 @@ struct FlowSettings {
     PseudoTimeSolver pseudo_time_solver = PseudoTimeSolver::lu_sgs;
     int krylov_iterations = 10;     // Newton-Krylov: GMRES iterations per Newton step at most
     int preconditioner_sweeps = 1;  // symmetric Gauss-Seidel sweep pairs per preconditioning
+    // Newton-Krylov preconditioner: "scalar" (sweeps of the LU-SGS matrix), "block_sgs"
+    // (sweeps of the exact first-order Jacobian of the run's flux, 5x5 blocks) or
+    // "block_ilu" (its block ILU(0) factors).
+    std::string preconditioner = "scalar";
     double krylov_tolerance = 0.05; // and the linear residual drop that ends them
     // Pseudo-iterations run first order before second order starts (a robust start from
     // a uniform flow, e.g. behind the missile's blunt base).
@@ -78,6 +84,8 @@ class FlowDivergence : public Error {
 struct ForceReport {
     Vec3 force_N, moment_Nm; // pressure (p - p_inf) force on the body and its moment
 };
+
+using Block5 = Eigen::Matrix<double, 5, 5, Eigen::RowMajor>;
 
 class FlowSolver {
   public:
@@ -154,6 +162,10 @@ class FlowSolver {
     void lusgs_solve(const double* state, const double* primitives, const std::vector<double>& rhs,
                      std::vector<double>& delta, bool nonlinear, int sweeps = 1) const;
     ResidualReport newton_krylov_iterate(double cfl, double stop_below);
+    void build_block_jacobian();
+    void block_sgs_solve(const std::vector<double>& rhs, std::vector<double>& x, int sweeps) const;
+    void factor_block_ilu(const std::vector<Block5>& diagonal);
+    void block_ilu_solve(const std::vector<double>& rhs, std::vector<double>& x) const;
     void freeze_limiter_for_step();
     BoundaryKind boundary_of(Index marker) const;
     double grid_speed(Index face) const;
@@ -173,6 +185,10 @@ class FlowSolver {
     std::vector<double> face_lambda_, frozen_limiter_;
     std::vector<double> face_area_, diagonal_, pseudo_time_term_, bounds_, venkatakrishnan_scales_;
     std::vector<Vec3> face_unit_normal_;
+    std::vector<float> face_blocks_;        // block preconditioner: 2 x 25 per interior face
+    std::vector<double> diagonal_inverse_;  // and 25 per owned cell
+    std::vector<Index> ilu_offsets_, ilu_columns_, ilu_faces_; // block ILU(0) pattern
+    std::vector<float> ilu_values_;                            // and its L, U blocks
     bool limiter_frozen_ = false, second_order_ = false;
     long long iterations_ = 0;
     double reference_residual_ = -1.0, first_residual_ = -1.0;

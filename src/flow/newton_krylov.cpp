@@ -56,12 +56,19 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below) 
         return std::sqrt(communicator_.sum(sum));
     };
     const double state_norm = scaled_norm(base_state.data());
+    const bool block = settings_.preconditioner != "scalar";
+    if (block) build_block_jacobian();
     auto precondition = [&](const std::vector<double>& in, std::vector<double>& correction) {
         std::vector<double> rhs(in.size());
         for (std::size_t e = 0; e < in.size(); ++e)
             rhs[e] = in[e] / weight[e];
-        lusgs_solve(base_state.data(), base_primitives.data(), rhs, correction, false,
-                    settings_.preconditioner_sweeps);
+        if (settings_.preconditioner == "block_ilu")
+            block_ilu_solve(rhs, correction);
+        else if (block)
+            block_sgs_solve(rhs, correction, settings_.preconditioner_sweeps);
+        else
+            lusgs_solve(base_state.data(), base_primitives.data(), rhs, correction, false,
+                        settings_.preconditioner_sweeps);
     };
 
     const bool frozen_before = limiter_frozen_;
