@@ -4,6 +4,7 @@
 //   [mpirun -np N] bench_flow MESH --flux roe|ausm_plus|rusanov --order 1|2 [--iterations K]
 #include "core/constants.hpp"
 #include "flow/flow_solver.hpp"
+#include "flow/gradients.hpp"
 
 #include "bench_support.hpp"
 
@@ -57,6 +58,20 @@ int main(int argc, char** argv) {
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double cells = double(mesh.global_cell_count);
+        // Per rank: owned and ghost cells, faces, gradient-stencil members (the work).
+        {
+            const Mesh& m = mesh.mesh;
+            const std::vector<double> mine{double(m.owned_cell_count),
+                                           double(m.cell_count() - m.owned_cell_count),
+                                           double(m.face_count()),
+                                           double(node_stencil(m).members.size())};
+            const auto all = world.all_gather(mine);
+            if (world.is_root() && world.size() > 1)
+                for (int r = 0; r < world.size(); ++r)
+                    std::printf("  rank %d: %.0f owned cells, %.0f ghost cells, %.0f faces, %.0f "
+                                "gradient-stencil members\n",
+                                r, all[4 * r], all[4 * r + 1], all[4 * r + 2], all[4 * r + 3]);
+        }
         if (world.is_root())
             std::printf("%s order %d on %d rank(s), %.0f cells: %.4f s per iteration, %.3e "
                         "cell-iterations/s per core; "

@@ -13,8 +13,11 @@ for level in coarse medium; do
   mesh="$here/cases/missile/mesh/missile_$level.msh"
   [ -s "$mesh" ] || "$here/scripts/mesh.sh" missile "$level" "$mesh"
   for flux in roe ausm_plus; do
-    for ranks in 1 2; do
-      mpirun --oversubscribe --allow-run-as-root -np "$ranks" "$build/bench/bench_flow" "$mesh" --flux "$flux" --order 2
+    # 1 and 2 ranks alternated three times: this machine is noisy; take the best of each.
+    for repeat in 1 2 3; do
+      for ranks in 1 2; do
+        mpirun --oversubscribe --allow-run-as-root -np "$ranks" "$build/bench/bench_flow" "$mesh" --flux "$flux" --order 2
+      done
     done
   done
 done
