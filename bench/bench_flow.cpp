@@ -61,10 +61,9 @@ int main(int argc, char** argv) {
         // Per rank: owned and ghost cells, faces, gradient-stencil members (the work).
         {
             const Mesh& m = mesh.mesh;
-            const std::vector<double> mine{double(m.owned_cell_count),
-                                           double(m.cell_count() - m.owned_cell_count),
-                                           double(m.face_count()),
-                                           double(node_stencil(m).members.size())};
+            const std::vector<double> mine{
+                double(m.owned_cell_count), double(m.cell_count() - m.owned_cell_count),
+                double(m.face_count()), double(node_stencil(m).members.size())};
             const auto all = world.all_gather(mine);
             if (world.is_root() && world.size() > 1)
                 for (int r = 0; r < world.size(); ++r)

@@ -337,8 +337,8 @@ std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, 
     for (int step = 0; step < cells; ++step) {
         solver.begin_physical_step(dt);
         int sub = 0;
-        while (sub < 400 && solver.iterate(1e3, std::pow(10.0, -orders)).relative >=
-                                std::pow(10.0, -orders))
+        while (sub < 400 &&
+               solver.iterate(1e3, std::pow(10.0, -orders)).relative >= std::pow(10.0, -orders))
             ++sub;
         most = std::max(most, sub);
         solver.end_physical_step();

@@ -79,8 +79,10 @@ TEST(Gmres, ResidualNeverGrowsAndTheToleranceStops) {
     const GmresResult stopped = gmres(matrix_operator(A), dot_product, rhs, {60, 1e-3});
     EXPECT_LE(stopped.relative_residual, 1e-3);
     EXPECT_LT(stopped.iterations, 60);
-    const GmresResult before = gmres(matrix_operator(A), dot_product, rhs, {stopped.iterations - 1, 0.0});
-    EXPECT_GT(before.relative_residual, 1e-3); // it stopped at the first iterate below the tolerance
+    const GmresResult before =
+        gmres(matrix_operator(A), dot_product, rhs, {stopped.iterations - 1, 0.0});
+    EXPECT_GT(before.relative_residual,
+              1e-3); // it stopped at the first iterate below the tolerance
 }
 
 TEST(Gmres, RightPreconditioningSolvesTheOriginalSystem) {
@@ -100,8 +102,8 @@ TEST(Gmres, RightPreconditioningSolvesTheOriginalSystem) {
     Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, 1.0, 2.0);
     const std::vector<double> rhs(b.data(), b.data() + n);
     const GmresResult r = gmres(matrix_operator(preconditioned), dot_product, rhs, {30, 1e-12});
-    Eigen::VectorXd x = inverse_diagonal.cwiseProduct(
-        Eigen::Map<const Eigen::VectorXd>(r.solution.data(), n));
+    Eigen::VectorXd x =
+        inverse_diagonal.cwiseProduct(Eigen::Map<const Eigen::VectorXd>(r.solution.data(), n));
     EXPECT_LT((A * x - b).norm() / b.norm(), 1e-10);
     EXPECT_LT(r.iterations, 30);
     const GmresResult plain = gmres(matrix_operator(A), dot_product, rhs, {r.iterations, 0.0});

@@ -109,7 +109,8 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
                 throw CollectiveError(paths.restart_file + message);
             }
             if (!fields.count("state_n"))
-                throw CollectiveError(paths.restart_file + ": no state_n field (previous time level)");
+                throw CollectiveError(paths.restart_file +
+                                      ": no state_n field (previous time level)");
             restart_previous_state = std::move(fields.at("state_n"));
         }
         if (!time.unsteady && fields.count("limiter"))
@@ -134,8 +135,8 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
         // A run that continues another (restart at iteration or step > 0) continues its
         // history; a new run, also one started from another run's flow, starts a new one.
         const bool continues = first_iteration > 0 && std::filesystem::exists(history_path);
-        history_file = std::make_unique<Hdf5File>(
-            history_path, continues ? Hdf5Mode::read_write : Hdf5Mode::create);
+        history_file = std::make_unique<Hdf5File>(history_path, continues ? Hdf5Mode::read_write
+                                                                          : Hdf5Mode::create);
         history = std::make_unique<TimeHistory>(
             *history_file, "/history",
             std::vector<std::string>{"iteration", "time", "residual", "relative", "subiterations",
@@ -147,10 +148,9 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
                       int subiterations, int evaluations) {
         const Coefficients c = coefficients(solver, flow_case.forces);
         if (history)
-            history->append(std::vector<double>{double(iteration), t, residual.density_rms,
-                                                residual.relative, double(subiterations),
-                                                double(evaluations), c.cx,
-                                                c.cy, c.cz, c.cmx, c.cmy, c.cmz});
+            history->append(std::vector<double>{
+                double(iteration), t, residual.density_rms, residual.relative,
+                double(subiterations), double(evaluations), c.cx, c.cy, c.cz, c.cmx, c.cmy, c.cmz});
         return c;
     };
     std::vector<double> last_good = solver.state();
@@ -189,7 +189,8 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
             }
             const bool done = residual.relative < target; // then the state was left as it is
             completed = done ? iteration : iteration + 1;
-            const Coefficients c = record(iteration, 0.0, residual, 0, residual.residual_evaluations);
+            const Coefficients c =
+                record(iteration, 0.0, residual, 0, residual.residual_evaluations);
             if (iteration % paths.progress_every == 0 || done) {
                 const double per_iteration =
                     std::chrono::duration<double>(Clock::now() - last).count() /

@@ -37,7 +37,11 @@ void FlowSolver::build_block_jacobian() {
         const FlowVector base = flux_of(as_flow_vector(u));
         for (int k = 0; k < 5; ++k) {
             FlowVector moved = as_flow_vector(u);
-            const double h = 1e-7 * std::max(std::abs(u[k]), k == 0 || k == 4 ? std::abs(u[k]) : std::abs(u[0]) * reference_values_[1]);
+            // Relative to the variable; a momentum may be near zero: then rho (|V| + c).
+            const bool momentum = k >= 1 && k <= 3;
+            const double size =
+                momentum ? std::max(std::abs(u[k]), u[0] * reference_values_[1]) : std::abs(u[k]);
+            const double h = 1e-7 * size;
             moved[k] += h;
             const FlowVector f = flux_of(moved);
             for (int r = 0; r < 5; ++r)
@@ -53,10 +57,13 @@ void FlowSolver::build_block_jacobian() {
             if (o >= owned) continue;
             const BoundaryKind kind = boundary_of(mesh.face_marker[f]);
             Block block;
-            derivative(uo, [&](const FlowVector& u) {
-                return boundary_flux(kind, primitive(u, gas), settings_.freestream, n, speed,
-                                     flux_, gas);
-            }, block);
+            derivative(
+                uo,
+                [&](const FlowVector& u) {
+                    return boundary_flux(kind, primitive(u, gas), settings_.freestream, n, speed,
+                                         flux_, gas);
+                },
+                block);
             diagonal[o] += block * area;
             continue;
         }
@@ -64,8 +71,12 @@ void FlowSolver::build_block_jacobian() {
         const double* uj = &state_[std::size_t(j) * 5];
         const Primitive qo = primitive(uo, gas), qj = primitive(uj, gas);
         Block left, right;
-        derivative(uo, [&](const FlowVector& u) { return flux_(primitive(u, gas), qj, n, speed, gas); }, left);
-        derivative(uj, [&](const FlowVector& u) { return flux_(qo, primitive(u, gas), n, speed, gas); }, right);
+        derivative(
+            uo, [&](const FlowVector& u) { return flux_(primitive(u, gas), qj, n, speed, gas); },
+            left);
+        derivative(
+            uj, [&](const FlowVector& u) { return flux_(qo, primitive(u, gas), n, speed, gas); },
+            right);
         left *= area, right *= area;
         // R_o += F |S|, R_j -= F |S|: d R_o / d U_j = right, d R_j / d U_o = -left.
         float* store = &face_blocks_[std::size_t(f) * 50];
@@ -100,7 +111,8 @@ void FlowSolver::factor_block_ilu(const std::vector<Block5>& diagonal) {
             row.clear();
             for (Index f : mesh.faces_of_cell(i)) {
                 if (f >= mesh.interior_face_count) continue;
-                const Index j = mesh.face_owner[f] == i ? mesh.face_neighbour[f] : mesh.face_owner[f];
+                const Index j =
+                    mesh.face_owner[f] == i ? mesh.face_neighbour[f] : mesh.face_owner[f];
                 if (j < owned) row.push_back({j, f});
             }
             std::sort(row.begin(), row.end());

@@ -68,8 +68,8 @@ FlowCase read_flow_case(const ConfigSection& root) {
         numerics.allow_only({"flux", "order", "limiter", "venkatakrishnan_k",
                              "freeze_limiter_after_orders", "lusgs_relaxation",
                              "first_order_iterations", "pseudo_time_solver", "krylov_iterations",
-                             "krylov_tolerance", "limiter_subiterations",
-                             "preconditioner_sweeps", "preconditioner"});
+                             "krylov_tolerance", "limiter_subiterations", "preconditioner_sweeps",
+                             "preconditioner"});
         flow.flux = numerics.text("flux", flow.flux);
         try {
             numerical_flux(flow.flux);
@@ -108,7 +108,8 @@ FlowCase read_flow_case(const ConfigSection& root) {
             numerics.fail("preconditioner_sweeps", "must be at least 1");
         flow.krylov_tolerance = numerics.number("krylov_tolerance", flow.krylov_tolerance);
         if (!(flow.krylov_tolerance > 0.0 && flow.krylov_tolerance < 1.0))
-            numerics.fail("krylov_tolerance", "must lie between 0 and 1 (a relative residual drop)");
+            numerics.fail("krylov_tolerance",
+                          "must lie between 0 and 1 (a relative residual drop)");
     }
 
     const ConfigSection boundaries = root.section("boundaries");

@@ -318,8 +318,8 @@ void FlowSolver::lusgs_solve(const double* u, const double* q, const std::vector
                 perturbed[k] = uj[k] + du[k];
             const FlowVector f1 =
                 physical_flux(primitive(perturbed, settings_.gas), unit, speed, settings_.gas);
-            const FlowVector f0 = physical_flux(to_primitive(q + std::size_t(j) * 5), unit, speed,
-                                                settings_.gas);
+            const FlowVector f0 =
+                physical_flux(to_primitive(q + std::size_t(j) * 5), unit, speed, settings_.gas);
             for (int k = 0; k < 5; ++k)
                 a[k] = f1[k] - f0[k];
         } else {

@@ -50,8 +50,8 @@ struct FlowSettings {
     std::vector<std::pair<std::string, BoundaryKind>> boundaries;
     double lusgs_relaxation = 1.0; // omega >= 1 of the LU-SGS diagonal
     PseudoTimeSolver pseudo_time_solver = PseudoTimeSolver::lu_sgs;
-    int krylov_iterations = 10;     // Newton-Krylov: GMRES iterations per Newton step at most
-    int preconditioner_sweeps = 1;  // symmetric Gauss-Seidel sweep pairs per preconditioning
+    int krylov_iterations = 10;    // Newton-Krylov: GMRES iterations per Newton step at most
+    int preconditioner_sweeps = 1; // symmetric Gauss-Seidel sweep pairs per preconditioning
     // Newton-Krylov preconditioner: "scalar" (sweeps of the LU-SGS matrix), "block_sgs"
     // (sweeps of the exact first-order Jacobian of the run's flux, 5x5 blocks) or
     // "block_ilu" (its block ILU(0) factors).
@@ -63,8 +63,8 @@ struct FlowSettings {
 };
 
 struct ResidualReport {
-    double density_rms = 0.0; // RMS over all cells of (residual of rho) / volume, kg/(m^3 s)
-    double relative = 1.0;    // density_rms over the first one of the run (or the step)
+    double density_rms = 0.0;     // RMS over all cells of (residual of rho) / volume, kg/(m^3 s)
+    double relative = 1.0;        // density_rms over the first one of the run (or the step)
     int residual_evaluations = 1; // spent by the iteration (Newton-Krylov: 1 + GMRES iterations)
 };
 
@@ -141,7 +141,8 @@ class FlowSolver {
     // t_n, state() holds U^n and previous_state() U^(n-1); `previous_positions` are the
     // node positions at t_(n-1). Rebuilds V^n, V^(n-1) and the swept volumes of the last
     // step exactly as the run had them.
-    void restore_time_levels(double dt, long long step, const std::vector<Vec3>& previous_positions);
+    void restore_time_levels(double dt, long long step,
+                             const std::vector<Vec3>& previous_positions);
 
     // For checkpoints: previous time levels (unsteady).
     const std::vector<double>& limited_gradients() const { return gradients_; } // 15 per cell
@@ -185,8 +186,8 @@ class FlowSolver {
     std::vector<double> face_lambda_, frozen_limiter_;
     std::vector<double> face_area_, diagonal_, pseudo_time_term_, bounds_, venkatakrishnan_scales_;
     std::vector<Vec3> face_unit_normal_;
-    std::vector<float> face_blocks_;        // block preconditioner: 2 x 25 per interior face
-    std::vector<double> diagonal_inverse_;  // and 25 per owned cell
+    std::vector<float> face_blocks_;       // block preconditioner: 2 x 25 per interior face
+    std::vector<double> diagonal_inverse_; // and 25 per owned cell
     std::vector<Index> ilu_offsets_, ilu_columns_, ilu_faces_; // block ILU(0) pattern
     std::vector<float> ilu_values_;                            // and its L, U blocks
     bool limiter_frozen_ = false, second_order_ = false;

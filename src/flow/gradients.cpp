@@ -90,8 +90,8 @@ void least_squares_gradients(const Mesh& mesh, const GradientStencil& stencil,
             low[k] = high[k] = qc[k];
         for (Index m = stencil.offsets[c]; m < stencil.offsets[c + 1]; ++m) {
             const Index member = stencil.members[m];
-            const double* qn = member >= 0 ? &q[std::size_t(member) * 5]
-                                           : &ghosts[std::size_t(-1 - member) * 5];
+            const double* qn =
+                member >= 0 ? &q[std::size_t(member) * 5] : &ghosts[std::size_t(-1 - member) * 5];
             const double cx = coefficients[3 * m], cy = coefficients[3 * m + 1],
                          cz = coefficients[3 * m + 2];
             for (int k = 0; k < 5; ++k) {

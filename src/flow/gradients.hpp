@@ -21,7 +21,7 @@ Limiter limiter_from_name(const std::string& name);
 // state sits at the face centroid). The topology is built once; the coefficients c_m =
 // M^-1 w_m d_m (M = sum w d d^T, w = 1/|d|^2, d from the cell centroid to the member),
 // 3 per member, whenever the geometry changes: the gradient is sum c_m (q_m - q_c).
-// Stored as float (12 bytes per member, about 55 members per tetrahedron): the gradient
+// Stored as float (12 bytes per member, about 69 per cell on the missile mesh): the gradient
 // is then exact to 1e-7 relative, far below the discretisation error, and the stencil
 // pass, the most expensive of a residual, reads half the bytes.
 struct GradientStencil {
