@@ -81,6 +81,66 @@ double max_relative_difference(const std::vector<double>& a, const std::vector<d
     return worst / scale;
 }
 
+// The Sod tube of `cells` cells along x (1 m long, 0.02 m square section).
+DistributedMesh sod_tube(int cells) {
+    const std::string path = output_dir() + "/tube_" + std::to_string(cells) + ".su2";
+    if (world().is_root()) test::write_box_su2(path, cells, 1, 1, 1.0, 0.02, 0.02);
+    world().barrier();
+    return distribute_mesh(world(), path);
+}
+
+FlowSettings sod_settings() {
+    FlowSettings settings;
+    settings.freestream = {1.0, {0.0, 0.0, 0.0}, 1.0};
+    settings.flux = "roe";
+    settings.boundaries = {{"xmin", BoundaryKind::supersonic_outflow},
+                           {"xmax", BoundaryKind::supersonic_outflow},
+                           {"sides", BoundaryKind::symmetry}};
+    return settings;
+}
+
+// Sod's initial state: (1, 0, 1) left of x = 0.5, (0.125, 0, 0.1) right.
+void start_sod(FlowSolver& solver) {
+    const Mesh& mesh = solver.mesh();
+    for (Index c = 0; c < mesh.cell_count(); ++c) {
+        const bool left = mesh.cell_centroid[c].x < 0.5;
+        const FlowVector u =
+            conservative({left ? 1.0 : 0.125, {0, 0, 0}, left ? 1.0 : 0.1}, solver.settings().gas);
+        for (int k = 0; k < 5; ++k)
+            solver.state()[std::size_t(c) * 5 + k] = u[k];
+    }
+}
+
+FlowSettings wedge_settings(const GasModel& gas) {
+    FlowSettings settings;
+    settings.freestream = freestream_of(2.5, 1e5, 300.0, 0.0, 0.0, gas);
+    settings.flux = "roe";
+    settings.order = 2;
+    settings.boundaries = {{"wall", BoundaryKind::slip_wall},
+                           {"inflow", BoundaryKind::supersonic_inflow},
+                           {"top", BoundaryKind::farfield},
+                           {"outflow", BoundaryKind::supersonic_outflow},
+                           {"symmetry", BoundaryKind::symmetry}};
+    return settings;
+}
+
+// Mean wall pressure on the ramp away from the corner (x >= 0.9), over p_inf: the
+// post-shock plateau p2/p1.
+double wedge_plateau_ratio(const FlowSolver& solver) {
+    const Mesh& mesh = solver.mesh();
+    std::vector<double> sums{0.0, 0.0};
+    for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
+        if (mesh.marker_names[mesh.face_marker[f]] != "wall" || mesh.face_centroid[f].x < 0.9)
+            continue;
+        sums[0] +=
+            primitive(&solver.state()[std::size_t(mesh.face_owner[f]) * 5], solver.settings().gas)
+                .pressure;
+        sums[1] += 1.0;
+    }
+    world().sum_in_place(sums);
+    return sums[0] / sums[1] / solver.settings().freestream.pressure;
+}
+
 } // namespace
 
 TEST(FlowSolver, FreestreamIsPreservedOnARotatingDeformingMesh) {
@@ -136,15 +196,7 @@ TEST(FlowSolver, FreestreamIsPreservedOnARotatingDeformingMesh) {
 TEST(FlowSolver, SupersonicWedgeMatchesTheExactObliqueShock) {
     DistributedMesh distributed = distribute_mesh(world(), test::mesh("wedge.msh"));
     GasModel gas;
-    FlowSettings settings;
-    settings.freestream = freestream_of(2.5, 1e5, 300.0, 0.0, 0.0, gas);
-    settings.flux = "roe";
-    settings.order = 2;
-    settings.boundaries = {{"wall", BoundaryKind::slip_wall},
-                           {"inflow", BoundaryKind::supersonic_inflow},
-                           {"top", BoundaryKind::farfield},
-                           {"outflow", BoundaryKind::supersonic_outflow},
-                           {"symmetry", BoundaryKind::symmetry}};
+    const FlowSettings settings = wedge_settings(gas);
     FlowSolver solver(world(), distributed, settings);
     ResidualReport report;
     int iterations = 0;
@@ -157,20 +209,11 @@ TEST(FlowSolver, SupersonicWedgeMatchesTheExactObliqueShock) {
         std::printf("[ info ] wedge: residual fell %.1f orders in %d LU-SGS iterations\n",
                     -std::log10(report.relative), iterations);
     EXPECT_LT(report.relative, 1e-8);
-    // Wall pressure on the ramp away from the corner: the post-shock plateau.
-    const Mesh& mesh = distributed.mesh;
-    std::vector<double> sums{0.0, 0.0};
-    for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
-        if (mesh.marker_names[mesh.face_marker[f]] != "wall" || mesh.face_centroid[f].x < 0.9)
-            continue;
-        sums[0] += primitive(&solver.state()[std::size_t(mesh.face_owner[f]) * 5], gas).pressure;
-        sums[1] += 1.0;
-    }
-    world().sum_in_place(sums);
-    const double ratio = sums[0] / sums[1] / settings.freestream.pressure;
+    const double ratio = wedge_plateau_ratio(solver);
     if (world().is_root())
         std::printf("[ info ] wedge: plateau p2/p1 = %.4f (exact 1.8639)\n", ratio);
     EXPECT_NEAR(ratio, 1.8639, 0.01 * 1.8639);
+    const Mesh& mesh = distributed.mesh;
     // Shock angle: where the pressure crosses (p1 + p2) / 2 between cells near y = 0.6.
     std::vector<double> crossing{0.0, 0.0};
     const double middle = 0.5 * (1.0 + 1.8639) * settings.freestream.pressure;
@@ -241,25 +284,10 @@ TEST(FlowSolver, SodShockTubeWithDualTimeConvergesToTheExactSolution) {
     EXPECT_NEAR(exact.star_pressure(), 0.30313, 1e-5); // Toro, table 4.2
     std::vector<double> errors;
     for (int cells : {50, 100, 200}) {
-        const std::string path = output_dir() + "/tube_" + std::to_string(cells) + ".su2";
-        if (world().is_root()) test::write_box_su2(path, cells, 1, 1, 1.0, 0.02, 0.02);
-        world().barrier();
-        DistributedMesh distributed = distribute_mesh(world(), path);
-        FlowSettings settings;
-        settings.freestream = {1.0, {0.0, 0.0, 0.0}, 1.0};
-        settings.flux = "roe";
-        settings.boundaries = {{"xmin", BoundaryKind::supersonic_outflow},
-                               {"xmax", BoundaryKind::supersonic_outflow},
-                               {"sides", BoundaryKind::symmetry}};
-        FlowSolver solver(world(), distributed, settings);
+        DistributedMesh distributed = sod_tube(cells);
+        FlowSolver solver(world(), distributed, sod_settings());
+        start_sod(solver);
         const Mesh& mesh = distributed.mesh;
-        for (Index c = 0; c < mesh.cell_count(); ++c) {
-            const bool left = mesh.cell_centroid[c].x < 0.5;
-            const FlowVector u =
-                conservative({left ? 1.0 : 0.125, {0, 0, 0}, left ? 1.0 : 0.1}, settings.gas);
-            for (int k = 0; k < 5; ++k)
-                solver.state()[std::size_t(c) * 5 + k] = u[k];
-        }
         const double dt = 0.2 / cells; // physical CFL about 0.37 at the shock
         int most = 0;
         for (int step = 0; step < cells; ++step) {
@@ -309,29 +337,14 @@ namespace {
 // pseudo-time solver, each step converged `orders` orders; returns the global state.
 std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, int& most,
                              const std::string& preconditioner = "scalar") {
-    const std::string path = output_dir() + "/tube_" + std::to_string(cells) + ".su2";
-    if (world().is_root()) test::write_box_su2(path, cells, 1, 1, 1.0, 0.02, 0.02);
-    world().barrier();
-    DistributedMesh distributed = distribute_mesh(world(), path);
-    FlowSettings settings;
-    settings.freestream = {1.0, {0.0, 0.0, 0.0}, 1.0};
-    settings.flux = "roe";
+    DistributedMesh distributed = sod_tube(cells);
+    FlowSettings settings = sod_settings();
     settings.pseudo_time_solver = pseudo;
     settings.krylov_iterations = 20;
     settings.krylov_tolerance = 1e-3;
     settings.preconditioner = preconditioner;
-    settings.boundaries = {{"xmin", BoundaryKind::supersonic_outflow},
-                           {"xmax", BoundaryKind::supersonic_outflow},
-                           {"sides", BoundaryKind::symmetry}};
     FlowSolver solver(world(), distributed, settings);
-    const Mesh& mesh = distributed.mesh;
-    for (Index c = 0; c < mesh.cell_count(); ++c) {
-        const bool left = mesh.cell_centroid[c].x < 0.5;
-        const FlowVector u =
-            conservative({left ? 1.0 : 0.125, {0, 0, 0}, left ? 1.0 : 0.1}, settings.gas);
-        for (int k = 0; k < 5; ++k)
-            solver.state()[std::size_t(c) * 5 + k] = u[k];
-    }
+    start_sod(solver);
     const double dt = 0.2 / cells;
     most = 0;
     for (int step = 0; step < cells; ++step) {
@@ -383,18 +396,11 @@ TEST(FlowSolver, NewtonKrylovConvergesTheWedgeWithEveryPreconditioner) {
     DistributedMesh distributed = distribute_mesh(world(), test::mesh("wedge.msh"));
     GasModel gas;
     for (const char* preconditioner : {"scalar", "block_sgs", "block_ilu"}) {
-        FlowSettings settings;
-        settings.freestream = freestream_of(2.5, 1e5, 300.0, 0.0, 0.0, gas);
-        settings.flux = "roe";
+        FlowSettings settings = wedge_settings(gas);
         settings.pseudo_time_solver = PseudoTimeSolver::newton_krylov;
         settings.krylov_iterations = 20;
         settings.preconditioner = preconditioner;
         settings.freeze_limiter_after_orders = 3.0;
-        settings.boundaries = {{"wall", BoundaryKind::slip_wall},
-                               {"inflow", BoundaryKind::supersonic_inflow},
-                               {"top", BoundaryKind::farfield},
-                               {"outflow", BoundaryKind::supersonic_outflow},
-                               {"symmetry", BoundaryKind::symmetry}};
         FlowSolver solver(world(), distributed, settings);
         ResidualReport report;
         int steps = 0, evaluations = 0;
@@ -403,17 +409,7 @@ TEST(FlowSolver, NewtonKrylovConvergesTheWedgeWithEveryPreconditioner) {
             evaluations += report.residual_evaluations;
             if (report.relative < 1e-10) break;
         }
-        const Mesh& mesh = distributed.mesh;
-        std::vector<double> sums{0.0, 0.0};
-        for (Index f = mesh.interior_face_count; f < mesh.face_count(); ++f) {
-            if (mesh.marker_names[mesh.face_marker[f]] != "wall" || mesh.face_centroid[f].x < 0.9)
-                continue;
-            sums[0] +=
-                primitive(&solver.state()[std::size_t(mesh.face_owner[f]) * 5], gas).pressure;
-            sums[1] += 1.0;
-        }
-        world().sum_in_place(sums);
-        const double ratio = sums[0] / sums[1] / settings.freestream.pressure;
+        const double ratio = wedge_plateau_ratio(solver);
         if (world().is_root())
             std::printf("[ info ] wedge, Newton-Krylov, %s preconditioner: %.1f orders in %d "
                         "Newton steps, %d residual evaluations; plateau p2/p1 = %.4f (exact "
