@@ -123,6 +123,12 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
         log("[%8.2f s] restarted from %s at iteration/step %lld, t = %.6g s\n", elapsed(),
             paths.restart_file.c_str(), first_iteration, physical_time);
     }
+    auto report_fallbacks = [&] {
+        if (solver.krylov_fallbacks() > 0)
+            log("[%8.2f s] note: %lld Newton-Krylov iterations gave a non-finite step and fell "
+                "back to LU-SGS (lower the CFL number if this is frequent)\n",
+                elapsed(), solver.krylov_fallbacks());
+    };
     auto checkpoint_info = [&](long long step, double t) {
         return CheckpointInfo{step, t, solver.residual_reference(), solver.iteration_count(),
                               solver.limiter_frozen()};
@@ -226,6 +232,7 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
             x_cp);
         log("[%8.2f s] wrote %s, %s and the history\n", elapsed(), solution_path.c_str(),
             checkpoint_path.c_str());
+        report_fallbacks();
         return residual.relative < target ? 0 : 3; // 3: ended without reaching the target
     }
 
@@ -307,6 +314,7 @@ int run_flow(const Communicator& world, DistributedMesh& mesh, const ConfigSecti
     }
     write_fields(world, mesh, solver, solution_path, physical_time);
     log("[%8.2f s] wrote %s and the history\n", elapsed(), solution_path.c_str());
+    report_fallbacks();
     return 0;
 }
 

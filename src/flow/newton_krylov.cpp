@@ -9,6 +9,7 @@
 #include "flow/flow_solver.hpp"
 #include "flow/linear/gmres.hpp"
 
+#include <array>
 #include <cmath>
 
 namespace spinflex {
@@ -18,6 +19,16 @@ PseudoTimeSolver pseudo_time_solver_from_name(const std::string& name) {
     if (name == "newton_krylov") return PseudoTimeSolver::newton_krylov;
     throw Error("unknown pseudo-time solver '" + name + "' (valid: lu_sgs, newton_krylov)");
 }
+
+namespace {
+// Scales of the unknowns (dU_k / s_k) and, over the cell volume, of the equations
+// (R_k / (V s_k)): the free-stream density, momentum rho (|V| + c) and energy rho (|V| + c)^2.
+std::array<double, 5> conservative_scales(const Primitive& freestream, const GasModel& gas) {
+    const double rho = freestream.density;
+    const double q = norm(freestream.velocity) + sound_speed(freestream, gas);
+    return {rho, rho * q, rho * q, rho * q, rho * q * q};
+}
+} // namespace
 
 ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below) {
     const Mesh& mesh = distributed_.mesh;
@@ -30,15 +41,7 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below) 
 
     const std::vector<double> base_state = state_, base_primitives = primitives_,
                               base_residual = residual_;
-    // Scales: unknown k of cell i is dU / s_k, equation k is R / (V_i s_k).
-    double scale[5];
-    {
-        const Primitive& inf = settings_.freestream;
-        const double q = norm(inf.velocity) + sound_speed(inf, settings_.gas);
-        const double values[5] = {inf.density, inf.density * q, inf.density * q, inf.density * q,
-                                  inf.density * q * q};
-        std::copy(values, values + 5, scale);
-    }
+    const std::array<double, 5> scale = conservative_scales(settings_.freestream, settings_.gas);
     std::vector<double> weight(owned * 5);
     for (std::size_t i = 0; i < owned; ++i)
         for (int k = 0; k < 5; ++k)
