@@ -146,6 +146,22 @@ check "unsteady restart continues bit for bit (U^n-1)" h5diff "$work/flow/spin_f
 spin_case spin_full 4 "$work/flow/spin_restart_from.h5"
 check "a run restarted from its own earlier checkpoint" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_full.yaml"
 check "keeps one history row per step (steps 2, 3 replaced, not repeated)" bash -c "h5ls '$work/flow/spin_full_history.h5/history' | grep -q '{4/Inf, 12}'"
+# Divergence: a flow with one cell at negative pressure stops the run with the cell, its
+# location and where the last state went; steady and unsteady, one message, exit 1.
+cp "$work/flow/wedge_full_checkpoint.h5" "$work/flow/broken.h5"
+/usr/bin/python3 -c "
+import h5py, sys
+with h5py.File(sys.argv[1], 'r+') as f:
+    f['/fields/state'][123, 4] = -1.0e5  # negative energy: negative pressure
+" "$work/flow/broken.h5"
+flow_case wedge_broken 20 "$work/flow/broken.h5"
+check "a diverging steady run ends with exit 1" expect_exit 1 "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_broken.yaml"
+check_output "naming the cell and its location" "$work/err.txt" "the flow diverged: cell 124 at (.*) m has"
+check_output "and where the last good state is" "$work/err.txt" "the last good state is in .*wedge_broken_checkpoint.h5"
+check "with one message" test "$(grep -c 'spinflex: error' "$work/err.txt")" -eq 1
+spin_case spin_broken 2 "$work/flow/broken.h5"
+check "a diverging unsteady run ends with exit 1" expect_exit 1 "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_broken.yaml"
+check_output "naming the step and the checkpoint before it" "$work/err.txt" "in step 0; .*spin_broken_checkpoint.h5 holds the flow before that step"
 sed -i 's/time_step: 2.0e-5/time_step: 3.0e-5/' "$work/spin_second.yaml"
 check "a restart with another time step is refused" expect_exit 1 "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_second.yaml"
 check_output "naming both steps" "$work/err.txt" "written with time step 2e-05 s, but this case has 3e-05 s"
