@@ -174,6 +174,9 @@ output: {directory: $work/flow}
 YAML
 check "supersonic inflow at Mach 0.8 is refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
 check_output "and says why" "$work/err.txt" "supersonic_inflow needs a free-stream Mach number above 1"
+sed -i -e 's/mach: 0.8/mach: 2.5/' -e 's/^time: .*/numerics: {pseudo_time_solver: newton_krylov, preconditioner: ilu}\ntime: {mode: steady}/' "$work/bad_flow.yaml"
+check "an unknown preconditioner is refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
+check_output "naming the file, line and the valid ones" "$work/err.txt" "bad_flow.yaml:4: 'numerics.preconditioner': unknown preconditioner 'ilu' (valid: scalar, block_sgs, block_ilu)"
 
 echo "cli: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

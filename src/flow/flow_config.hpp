@@ -4,8 +4,9 @@
 //   freestream: {mach, pressure, temperature, angle_of_attack_deg, sideslip_deg}
 //   numerics:   {flux, order, limiter, venkatakrishnan_k, freeze_limiter_after_orders,
 //                lusgs_relaxation, first_order_iterations,
-//                pseudo_time_solver: lu_sgs | newton_krylov, krylov_iterations,
-//                krylov_tolerance}
+//                limiter_subiterations, pseudo_time_solver: lu_sgs | newton_krylov,
+//                krylov_iterations, krylov_tolerance,
+//                preconditioner: scalar | block_sgs | block_ilu, preconditioner_sweeps}
 //   boundaries: {MARKER: slip_wall | symmetry | farfield | supersonic_inflow | supersonic_outflow}
 //   time:       {mode: steady | unsteady, cfl, cfl_start, cfl_ramp_iterations,
 //                max_iterations, residual_drop_orders,                      (steady)
