@@ -26,15 +26,14 @@ void FlowSolver::build_block_jacobian() {
     const Mesh& mesh = distributed_.mesh;
     const Index owned = mesh.owned_cell_count;
     const GasModel& gas = settings_.gas;
-    const bool bdf2 = physical_step_ > 0;
-    const double unsteady = time_step_ > 0.0 ? (bdf2 ? 1.5 : 1.0) / time_step_ : 0.0;
+    const double unsteady = bdf_diagonal();
     face_blocks_.assign(std::size_t(mesh.interior_face_count) * 50, 0.0f);
     std::vector<Block5> diagonal(owned);
     for (Index i = 0; i < owned; ++i)
         diagonal[i] = Block::Identity() * (pseudo_time_term_[i] + unsteady * mesh.cell_volume[i]);
-    // d flux / d u by forward differences; flux_of(u) is the face flux per unit area.
-    auto derivative = [&](const double* u, auto&& flux_of, Block& block) {
-        const FlowVector base = flux_of(as_flow_vector(u));
+    // d flux / d u by forward differences; flux_of(u) is the face flux per unit area and
+    // base its value at u.
+    auto derivative = [&](const double* u, const FlowVector& base, auto&& flux_of, Block& block) {
         for (int k = 0; k < 5; ++k) {
             FlowVector moved = as_flow_vector(u);
             // Relative to the variable; a momentum may be near zero: then rho (|V| + c).
@@ -56,26 +55,26 @@ void FlowSolver::build_block_jacobian() {
         if (f >= mesh.interior_face_count) {
             if (o >= owned) continue;
             const BoundaryKind kind = boundary_of(mesh.face_marker[f]);
+            auto flux_of = [&](const FlowVector& u) {
+                return boundary_flux(kind, primitive(u, gas), settings_.freestream, n, speed, flux_,
+                                     gas);
+            };
             Block block;
-            derivative(
-                uo,
-                [&](const FlowVector& u) {
-                    return boundary_flux(kind, primitive(u, gas), settings_.freestream, n, speed,
-                                         flux_, gas);
-                },
-                block);
+            derivative(uo, flux_of(as_flow_vector(uo)), flux_of, block);
             diagonal[o] += block * area;
             continue;
         }
         const Index j = mesh.face_neighbour[f];
         const double* uj = &state_[std::size_t(j) * 5];
         const Primitive qo = primitive(uo, gas), qj = primitive(uj, gas);
+        const FlowVector base = flux_(qo, qj, n, speed, gas); // one base flux for both sides
         Block left, right;
         derivative(
-            uo, [&](const FlowVector& u) { return flux_(primitive(u, gas), qj, n, speed, gas); },
-            left);
+            uo, base,
+            [&](const FlowVector& u) { return flux_(primitive(u, gas), qj, n, speed, gas); }, left);
         derivative(
-            uj, [&](const FlowVector& u) { return flux_(qo, primitive(u, gas), n, speed, gas); },
+            uj, base,
+            [&](const FlowVector& u) { return flux_(qo, primitive(u, gas), n, speed, gas); },
             right);
         left *= area, right *= area;
         // R_o += F |S|, R_j -= F |S|: d R_o / d U_j = right, d R_j / d U_o = -left.
@@ -123,9 +122,10 @@ void FlowSolver::factor_block_ilu(const std::vector<Block5>& diagonal) {
     }
     ilu_values_.resize(ilu_columns_.size() * 25);
     // Working copy of a row in double; A_ij from the face blocks.
+    std::vector<Block> values;
     for (Index i = 0; i < owned; ++i) {
         const Index begin = ilu_offsets_[i], end = ilu_offsets_[i + 1];
-        std::vector<Block> values(std::size_t(end - begin));
+        values.resize(std::size_t(end - begin));
         for (Index p = begin; p < end; ++p) {
             const Index f = ilu_faces_[p];
             const bool owner = mesh.face_owner[f] == i;

@@ -272,18 +272,27 @@ ResidualReport FlowSolver::iterate(double cfl, double stop_below) {
     return report;
 }
 
+double FlowSolver::spectral_sum(Index cell) const {
+    double sum = 0.0;
+    for (Index f : distributed_.mesh.faces_of_cell(cell))
+        sum += face_lambda_[f] * face_area_[f];
+    return sum;
+}
+
+double FlowSolver::bdf_diagonal() const {
+    if (!(time_step_ > 0.0)) return 0.0;
+    return (physical_step_ > 0 ? 1.5 : 1.0) / time_step_; // BDF2, BDF1 on the first step
+}
+
 void FlowSolver::compute_lusgs_diagonal(double cfl) {
     const Mesh& mesh = distributed_.mesh;
     const Index owned = mesh.owned_cell_count;
     const double omega = settings_.lusgs_relaxation;
-    const bool bdf2 = physical_step_ > 0;
-    const double unsteady_diagonal = time_step_ > 0.0 ? (bdf2 ? 1.5 : 1.0) / time_step_ : 0.0;
+    const double unsteady_diagonal = bdf_diagonal();
     diagonal_.resize(owned);
     pseudo_time_term_.resize(owned);
     for (Index i = 0; i < owned; ++i) {
-        double sum = 0.0;
-        for (Index f : mesh.faces_of_cell(i))
-            sum += face_lambda_[f] * face_area_[f];
+        const double sum = spectral_sum(i);
         // V / dtau = sum(lambda |S|) / CFL with the local pseudo-time step.
         pseudo_time_term_[i] = sum / cfl;
         diagonal_[i] = sum / cfl + 0.5 * omega * sum + unsteady_diagonal * mesh.cell_volume[i];
@@ -404,10 +413,7 @@ ResidualReport FlowSolver::explicit_step(double cfl) {
     const Mesh& mesh = distributed_.mesh;
     const ResidualReport report = evaluate_residual(settings_.order == 2);
     for (Index i = 0; i < mesh.owned_cell_count; ++i) {
-        double sum = 0.0;
-        for (Index f : mesh.faces_of_cell(i))
-            sum += face_lambda_[f] * face_area_[f];
-        const double step = cfl / sum; // dtau / V
+        const double step = cfl / spectral_sum(i); // dtau / V
         for (int k = 0; k < 5; ++k)
             state_[std::size_t(i) * 5 + k] -= step * residual_[std::size_t(i) * 5 + k];
     }

@@ -159,6 +159,8 @@ class FlowSolver {
     void compute_spectral_radii();
     void spatial_residual(bool second_order);
     bool second_order_now() const;
+    double spectral_sum(Index cell) const; // sum over the cell's faces of lambda |S|, m^3/s
+    double bdf_diagonal() const;           // 1.5 / dt (BDF2), 1 / dt (BDF1) or 0 (steady)
     void compute_lusgs_diagonal(double cfl);
     void lusgs_solve(const double* state, const double* primitives, const std::vector<double>& rhs,
                      std::vector<double>& delta, bool nonlinear, int sweeps = 1) const;

@@ -61,8 +61,8 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below) 
     const double state_norm = scaled_norm(base_state.data());
     const bool block = settings_.preconditioner != "scalar";
     if (block) build_block_jacobian();
+    std::vector<double> rhs(owned * 5);
     auto precondition = [&](const std::vector<double>& in, std::vector<double>& correction) {
-        std::vector<double> rhs(in.size());
         for (std::size_t e = 0; e < in.size(); ++e)
             rhs[e] = in[e] / weight[e];
         if (settings_.preconditioner == "block_ilu")
@@ -113,7 +113,6 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below) 
     if (communicator_.any(!finite)) {
         // A Krylov step that is not finite (a product through an unphysical state):
         // this iteration falls back to the bounded LU-SGS update.
-        std::vector<double> rhs(base_residual.size());
         for (std::size_t e = 0; e < rhs.size(); ++e)
             rhs[e] = -base_residual[e];
         lusgs_solve(base_state.data(), base_primitives.data(), rhs, correction, true);
