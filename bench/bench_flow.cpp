@@ -8,6 +8,7 @@
 
 #include "bench_support.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -45,8 +46,11 @@ int main(int argc, char** argv) {
         settings.flux = flux;
         settings.order = order;
         settings.boundaries = {{"wall", BoundaryKind::slip_wall},
-                               {"farfield", BoundaryKind::farfield},
-                               {"symmetry", BoundaryKind::symmetry}};
+                               {"farfield", BoundaryKind::farfield}};
+        // (a condition for a marker the mesh lacks is an error)
+        const auto& markers = mesh.mesh.marker_names;
+        if (std::find(markers.begin(), markers.end(), "symmetry") != markers.end())
+            settings.boundaries.push_back({"symmetry", BoundaryKind::symmetry});
         FlowSolver solver(world, mesh, settings);
         solver.iterate(1.0); // warm-up (allocations)
         const double after = world.max(bench::peak_rss_mb());

@@ -127,7 +127,7 @@ FlowCase read_flow_case(const ConfigSection& root) {
                              "freeze_limiter_after_orders", "lusgs_relaxation",
                              "first_order_iterations", "pseudo_time_solver", "krylov_iterations",
                              "krylov_tolerance", "limiter_subiterations", "preconditioner_sweeps",
-                             "preconditioner", "max_mach"});
+                             "preconditioner", "max_mach", "subiteration_start"});
         flow.flux = numerics.text("flux", flow.flux);
         try {
             numerical_flux(flow.flux);
@@ -150,6 +150,11 @@ FlowCase read_flow_case(const ConfigSection& root) {
         }
         flow.limiter_subiterations =
             numerics.count("limiter_subiterations", flow.limiter_subiterations, 0);
+        const std::string start = numerics.text("subiteration_start", "previous_step");
+        if (start != "previous_step" && start != "extrapolated")
+            numerics.fail("subiteration_start",
+                          "unknown start '" + start + "' (valid: previous_step, extrapolated)");
+        flow.extrapolate_start = start == "extrapolated";
         flow.krylov_iterations =
             numerics.count("krylov_iterations", flow.krylov_iterations, 1, 1000);
         flow.preconditioner = numerics.text("preconditioner", flow.preconditioner);

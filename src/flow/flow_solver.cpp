@@ -506,7 +506,7 @@ void FlowSolver::check_state() const {
     throw FlowDivergence(message, GlobalIndex(all[0]), {all[1], all[2], all[3]});
 }
 
-void FlowSolver::begin_physical_step(double dt) {
+int FlowSolver::begin_physical_step(double dt) {
     Mesh& mesh = distributed_.mesh;
     if (!(dt > 0.0)) throw Error("flow: physical time step must be positive");
     if (time_step_ > 0.0 && std::abs(dt - time_step_) > 1e-12 * dt)
@@ -538,6 +538,30 @@ void FlowSolver::begin_physical_step(double dt) {
     // The limiter of this step is set at its first sub-iteration (see FlowSettings).
     if (settings_.limiter_subiterations > 0) limiter_frozen_ = false;
     subiterations_in_step_ = 0;
+    return settings_.extrapolate_start && physical_step_ > 0 ? start_from_extrapolation() : 0;
+}
+
+// The residual of U^n in the new step's equations becomes the reference, and its limiter
+// counts as that of the step's first sub-iteration: the step's discrete equations stay
+// those of a start from U^n (a limiter evaluated at the extrapolated state moved Q by
+// 1e-3 on the spinning missile). Then the state moves to 2 U^n - U^(n-1) cell by cell
+// where that keeps density and pressure above half of U^n's.
+int FlowSolver::start_from_extrapolation() {
+    evaluate_residual(second_order_now());
+    freeze_limiter_for_step();
+    const std::size_t owned = std::size_t(distributed_.mesh.owned_cell_count);
+    for (std::size_t i = 0; i < owned; ++i) {
+        double guess[5];
+        for (int k = 0; k < 5; ++k)
+            guess[k] = 2.0 * state_n_[5 * i + k] - state_nm1_[5 * i + k];
+        const Primitive now = primitive(&state_n_[5 * i], settings_.gas);
+        const Primitive next = primitive(guess, settings_.gas);
+        if (!(next.density > 0.5 * now.density && next.pressure > 0.5 * now.pressure)) continue;
+        for (int k = 0; k < 5; ++k)
+            state_[5 * i + k] = guess[k];
+    }
+    surface_current_ = false;
+    return 1;
 }
 
 void FlowSolver::set_limiter(std::vector<double> factors, bool frozen) {

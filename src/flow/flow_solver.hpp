@@ -57,6 +57,12 @@ struct FlowSettings {
     // With 1, the step's discrete equations depend on U^n only, so every pseudo-time
     // solver converges to the same U^(n+1).
     int limiter_subiterations = 1;
+    // Unsteady: the sub-iterations of step n+1 start from U^n (false) or from the linear
+    // extrapolation 2 U^n - U^(n-1) of the two last time levels (true; BDF1 first step and
+    // cells where it would halve the density or pressure: U^n). The residual the
+    // sub-iterations' drop is measured against stays that of U^n (one residual evaluation
+    // more per step), so a good start is not asked for more orders than a plain one.
+    bool extrapolate_start = false;
     // Boundary condition of each marker: (marker name or prefix, condition).
     std::vector<std::pair<std::string, BoundaryKind>> boundaries;
     double lusgs_relaxation = 1.0; // omega >= 1 of the LU-SGS diagonal
@@ -126,8 +132,9 @@ class FlowSolver {
 
     // Physical time: starts step n+1 of size dt. If the mesh nodes moved since the last
     // step (by MeshMotion or a prescribed motion), the swept volumes and face grid fluxes
-    // are formed here (BDF2 geometric conservation law).
-    void begin_physical_step(double dt);
+    // are formed here (BDF2 geometric conservation law). Returns the residual evaluations
+    // it spent (1 with extrapolate_start after the first step, else 0).
+    int begin_physical_step(double dt);
     void end_physical_step();
     bool unsteady() const { return time_step_ > 0.0; }
     long long physical_step() const { return physical_step_; }
@@ -213,6 +220,7 @@ class FlowSolver {
     void factor_block_ilu(const std::vector<Block5>& diagonal);
     void block_ilu_solve(const std::vector<double>& rhs, std::vector<double>& x) const;
     void freeze_limiter_for_step();
+    int start_from_extrapolation();
     BoundaryKind boundary_of(Index marker) const;
     double grid_speed(Index face) const;
     ResidualReport measure();

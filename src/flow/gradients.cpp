@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace spinflex {
 
@@ -45,12 +46,16 @@ Vec3 member_offset(const Mesh& mesh, Index c, Index member) {
 
 void compute_least_squares_coefficients(const Mesh& mesh, GradientStencil& stencil) {
     stencil.coefficients.assign(stencil.members.size() * 3, 0.0f);
+    std::vector<Eigen::Vector3d> weighted; // w_m d_m of one cell's members
     for (Index c = 0; c < mesh.owned_cell_count; ++c) {
+        const Index first = stencil.offsets[c], count = stencil.offsets[c + 1] - first;
+        weighted.resize(std::size_t(count));
         Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
-        for (Index k = stencil.offsets[c]; k < stencil.offsets[c + 1]; ++k) {
-            const Vec3 d = member_offset(mesh, c, stencil.members[k]);
+        for (Index k = 0; k < count; ++k) {
+            const Vec3 d = member_offset(mesh, c, stencil.members[first + k]);
             const Eigen::Vector3d e(d.x, d.y, d.z);
-            M += e * e.transpose() / e.squaredNorm();
+            weighted[k] = e / e.squaredNorm();
+            M.noalias() += weighted[k] * e.transpose();
         }
         // A degenerate stencil (all members in a plane) gets a zero gradient: first order there.
         Eigen::Matrix3d inverse;
@@ -59,12 +64,11 @@ void compute_least_squares_coefficients(const Mesh& mesh, GradientStencil& stenc
         M.computeInverseAndDetWithCheck(inverse, determinant, invertible,
                                         1e-12 * std::pow(M.trace() / 3.0, 3));
         if (!invertible || !inverse.allFinite()) continue;
-        for (Index k = stencil.offsets[c]; k < stencil.offsets[c + 1]; ++k) {
-            const Vec3 d = member_offset(mesh, c, stencil.members[k]);
-            const Eigen::Vector3d e(d.x, d.y, d.z);
-            const Eigen::Vector3d coefficient = inverse * e / e.squaredNorm();
+        float* out = &stencil.coefficients[std::size_t(first) * 3];
+        for (Index k = 0; k < count; ++k) {
+            const Eigen::Vector3d coefficient = inverse * weighted[k];
             for (int i = 0; i < 3; ++i)
-                stencil.coefficients[std::size_t(k) * 3 + i] = float(coefficient[i]);
+                out[3 * k + i] = float(coefficient[i]);
         }
     }
 }
@@ -76,39 +80,73 @@ std::vector<double> venkatakrishnan_scales(const Mesh& mesh, double K) {
     return scales;
 }
 
-void least_squares_gradients(const Mesh& mesh, const GradientStencil& stencil,
-                             const std::vector<double>& q, const std::vector<double>& ghosts,
-                             std::vector<double>& gradients, std::vector<double>* bounds) {
-    gradients.assign(std::size_t(mesh.cell_count()) * 15, 0.0);
-    if (bounds) bounds->resize(std::size_t(mesh.owned_cell_count) * 10);
+namespace {
+// rho, u, v, w of a cell as one 4-wide vector (p is handled as a scalar): GCC's generic
+// vectors give packed arithmetic in any build (two SSE2 halves by default, one AVX2
+// register in the AVX2 clone below) with the additions in the same order as scalar code,
+// so every clone gives the same bits.
+// (No function takes or returns one: that would change the ABI between the clones.)
+using Vector4 = double __attribute__((vector_size(32)));
+
+// The stencil pass: gradients (and, when WithBounds, the bounds) of the owned cells.
+template <bool WithBounds>
+[[gnu::always_inline]] inline void stencil_pass(const Mesh& mesh, const GradientStencil& stencil,
+                                                const double* q, const double* ghosts,
+                                                double* gradients, double* bounds) {
     const float* coefficients = stencil.coefficients.data();
     for (Index c = 0; c < mesh.owned_cell_count; ++c) {
-        double g[5][3] = {};
         const double* qc = &q[std::size_t(c) * 5];
-        double low[5], high[5];
-        for (int k = 0; k < 5; ++k)
-            low[k] = high[k] = qc[k];
+        Vector4 centre;
+        std::memcpy(&centre, qc, sizeof centre);
+        const double centre_p = qc[4];
+        Vector4 gx{}, gy{}, gz{}, low = centre, high = centre;
+        double px = 0.0, py = 0.0, pz = 0.0, low_p = centre_p, high_p = centre_p;
         for (Index m = stencil.offsets[c]; m < stencil.offsets[c + 1]; ++m) {
             const Index member = stencil.members[m];
             const double* qn =
                 member >= 0 ? &q[std::size_t(member) * 5] : &ghosts[std::size_t(-1 - member) * 5];
             const double cx = coefficients[3 * m], cy = coefficients[3 * m + 1],
                          cz = coefficients[3 * m + 2];
-            for (int k = 0; k < 5; ++k) {
-                const double dq = qn[k] - qc[k];
-                g[k][0] += cx * dq, g[k][1] += cy * dq, g[k][2] += cz * dq;
-                low[k] = std::min(low[k], qn[k]), high[k] = std::max(high[k], qn[k]);
+            Vector4 value;
+            std::memcpy(&value, qn, sizeof value);
+            const Vector4 dq = value - centre;
+            const double dp = qn[4] - centre_p;
+            gx += cx * dq, gy += cy * dq, gz += cz * dq;
+            px += cx * dp, py += cy * dp, pz += cz * dp;
+            if constexpr (WithBounds) {
+                low = value < low ? value : low, high = high < value ? value : high;
+                low_p = std::min(low_p, qn[4]), high_p = std::max(high_p, qn[4]);
             }
         }
         double* out = &gradients[std::size_t(c) * 15];
-        for (int k = 0; k < 5; ++k)
-            for (int i = 0; i < 3; ++i)
-                out[3 * k + i] = g[k][i];
-        if (bounds) {
-            double* b = &(*bounds)[std::size_t(c) * 10];
-            for (int k = 0; k < 5; ++k)
-                b[k] = low[k], b[5 + k] = high[k];
+        for (int k = 0; k < 4; ++k)
+            out[3 * k] = gx[k], out[3 * k + 1] = gy[k], out[3 * k + 2] = gz[k];
+        out[12] = px, out[13] = py, out[14] = pz;
+        if constexpr (WithBounds) {
+            double* b = &bounds[std::size_t(c) * 10];
+            std::memcpy(b, &low, sizeof low), b[4] = low_p;
+            std::memcpy(b + 5, &high, sizeof high), b[9] = high_p;
         }
+    }
+}
+} // namespace
+
+// (x86-64: an AVX2 clone chosen at run time where the CPU has it; the default clone runs
+// everywhere.)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void least_squares_gradients(const Mesh& mesh, const GradientStencil& stencil,
+                             const std::vector<double>& q, const std::vector<double>& ghosts,
+                             std::vector<double>& gradients, std::vector<double>* bounds) {
+    // Only the owned cells are written here; the halo exchange fills the others.
+    gradients.resize(std::size_t(mesh.cell_count()) * 15);
+    if (bounds) {
+        bounds->resize(std::size_t(mesh.owned_cell_count) * 10);
+        stencil_pass<true>(mesh, stencil, q.data(), ghosts.data(), gradients.data(),
+                           bounds->data());
+    } else {
+        stencil_pass<false>(mesh, stencil, q.data(), ghosts.data(), gradients.data(), nullptr);
     }
 }
 
