@@ -2,7 +2,7 @@
 """The paper's figures from coupled runs' HDF5 results, as PNG plus a markdown summary.
 
 usage: scripts/figures.py RESULT_DIR [RESULT_DIR ...] [-o OUT] [--from SECONDS] [--pairs]
-                          [--spinflex BUILD/spinflex] [--modes-file MODES.h5]
+                          [--spinflex BUILD/spinflex] [--modes-file MODES.h5] [--window S]
 
 Each RESULT_DIR holds one coupled run (its CASE_history.h5, and CASE_surface_*.h5 when
 the run wrote wall snapshots). Written to OUT (default: RESULT_DIR/figures of the first):
@@ -16,6 +16,10 @@ the run wrote wall snapshots). Written to OUT (default: RESULT_DIR/figures of th
                          natural frequencies of the structure against the spin rate with
                          the frequencies identified in the runs overlaid (Campbell style)
   gyroscopic.png         (--modes-file with a spin) the G~ pattern
+  frequencies_over_time_RUN.png
+                         the frequencies identified in sliding windows (--window, half
+                         overlapping) against time, the structure's natural frequencies at
+                         the run's spin (from --modes-file, else the non-spinning ones) as lines
   wall_RUN.png           side views of the deformed wall coloured by Cp at a few snapshots
   summary.md             peaks, identified frequencies and damping ratios, per run
 The identification is `spinflex damping` (matrix pencil), run when --spinflex (default
@@ -97,6 +101,65 @@ def identify(run, spinflex, start):
         run.residual = float(f.attrs["relative_residual"])
     for row in np.atleast_2d(table):
         run.identified.append((row[0], row[1], row[2:]))
+
+
+def identify_windows(run, spinflex, width):
+    """(window centre, frequency, largest amplitude) of the components `spinflex damping`
+    finds in windows of `width` seconds, half overlapping, from run.start on."""
+    found = []
+    if not spinflex or not os.path.exists(spinflex):
+        return found
+    output = os.path.join(run.directory, "identified_window.h5")
+    start = run.start
+    while start + width <= run.t[-1] + 1e-9:
+        done = subprocess.run([spinflex, "damping", run.path, "--from", repr(start), "--to",
+                               repr(start + width), "-o", output], capture_output=True, text=True)
+        if done.returncode == 0:
+            with h5py.File(output, "r") as f:
+                for row in np.atleast_2d(f["/components"][...]):
+                    found.append((start + width / 2, row[0], np.abs(row[2:]).max()))
+        start += width / 2
+    if os.path.exists(output):
+        os.remove(output)
+    return found
+
+
+def structural_frequencies(run, modes_file):
+    """The structure's natural frequencies at the run's spin rate (interpolated in the
+    sweep of the modes file), else the non-spinning ones of the run's model."""
+    if modes_file:
+        with h5py.File(modes_file, "r") as f:
+            rates = f["/sweep/spin_rate_rad_per_s"][...]
+            frequencies = f["/sweep/frequencies_hz"][...]
+        if rates.min() <= run.spin <= rates.max():
+            return [np.interp(run.spin, rates, frequencies[:, k]) for k in range(frequencies.shape[1])]
+    return list(run.frequencies)
+
+
+def plot_frequencies_over_time(run, out, spinflex, width, modes_file):
+    found = identify_windows(run, spinflex, width)
+    if not found:
+        return None
+    figure, axis = plt.subplots(figsize=(8, 5))
+    largest = max(f[2] for f in found)
+    kept = [f for f in found if f[2] > 0.02 * largest]
+    top = 1.15 * max(f[1] for f in kept)
+    for k, frequency in enumerate(structural_frequencies(run, modes_file)):
+        if frequency < top:
+            axis.axhline(frequency, color="gray", lw=0.8, ls="-",
+                         label="structure at this spin" if k == 0 else None)
+    if run.spin:
+        axis.axhline(run.spin / (2 * np.pi), color="gray", lw=0.8, ls="--", label="spin frequency")
+    sizes = 8 + 60 * np.array([f[2] for f in kept]) / largest
+    axis.scatter([f[0] for f in kept], [f[1] for f in kept], s=sizes, facecolors="none",
+                 edgecolors="C3", label="identified in %.3g s windows (size: amplitude)" % width)
+    axis.set_xlabel("time (window centre), s")
+    axis.set_ylabel("frequency, Hz (body frame)")
+    axis.set_ylim(0, top)
+    axis.set_title(run.label + ": frequencies over time", fontsize=10)
+    axis.grid(alpha=0.3)
+    axis.legend(fontsize=8, loc="upper right")
+    return save(figure, out, "frequencies_over_time_%s.png" % run.case)
 
 
 def save(figure, out, name):
@@ -297,6 +360,9 @@ def main():
     parser.add_argument("--spinflex", default=os.path.join(os.path.dirname(os.path.abspath(__file__)),
                                                           "..", "build", "spinflex"))
     parser.add_argument("--modes-file", help="HDF5 of `spinflex modes CASE --spin-sweep ... -o`")
+    parser.add_argument("--window", type=float, default=0.1,
+                        help="length of the identification windows of the frequencies over "
+                             "time, s (default 0.1)")
     args = parser.parse_args()
     runs = [Run(directory) for directory in args.results]
     out = args.output or os.path.join(args.results[0], "figures")
@@ -314,6 +380,10 @@ def main():
         wall = plot_wall(run, out)
         if wall:
             written.append(wall)
+        over_time = plot_frequencies_over_time(run, out, args.spinflex, args.window,
+                                               args.modes_file)
+        if over_time:
+            written.append(over_time)
     written += plot_modes(runs, out)
     if args.pairs:
         paths, found = plot_pairs(runs, out, min(run.start for run in runs))

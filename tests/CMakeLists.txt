@@ -38,5 +38,6 @@ set_tests_properties(cli PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test
 
 # The figure script's spectrum and peak tool on synthetic signals (its run on real
 # outputs is in the cli test).
-add_test(NAME figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_figures.py)
+add_test(NAME figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_figures.py
+                              $<TARGET_FILE:spinflex>)
 set_tests_properties(figures PROPERTIES TIMEOUT 120)

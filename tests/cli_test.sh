@@ -139,7 +139,7 @@ case: $1
 mesh:
   file: $meshes/wedge.msh
 freestream: {mach: 2.5, pressure: 100000.0, temperature: 300.0}
-numerics: {flux: ausm_plus, order: 2, pseudo_time_solver: newton_krylov, krylov_iterations: 5}
+numerics: {flux: ausm_plus, order: 2, pseudo_time_solver: newton_krylov, krylov_iterations: 5, subiteration_start: extrapolated}
 boundaries: {wall: slip_wall, inflow: supersonic_inflow, top: farfield, outflow: supersonic_outflow, symmetry: symmetry}
 time: {mode: unsteady, time_step: 2.0e-5, steps: $2, cfl: 100, max_subiterations: 4, subiteration_drop_orders: 3}
 motion: {type: spin, spin_rate: 5.0, centre_of_mass: [0.5, 0.0, 0.0]}
@@ -328,6 +328,9 @@ check_output "and says why" "$work/err.txt" "supersonic_inflow needs a free-stre
 sed -i -e 's/mach: 0.8/mach: 2.5/' -e 's/^time: .*/numerics: {pseudo_time_solver: newton_krylov, preconditioner: ilu}\ntime: {mode: steady}/' "$work/bad_flow.yaml"
 check "an unknown preconditioner is refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
 check_output "naming the file, line and the valid ones" "$work/err.txt" "bad_flow.yaml:4: 'numerics.preconditioner': unknown preconditioner 'ilu' (valid: scalar, block_sgs, block_ilu)"
+sed -i -e 's/preconditioner: ilu}/subiteration_start: quadratic}/' "$work/bad_flow.yaml"
+check "an unknown sub-iteration start is refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
+check_output "naming the valid ones" "$work/err.txt" "bad_flow.yaml:4: 'numerics.subiteration_start': unknown start 'quadratic' (valid: previous_step, extrapolated)"
 
 
 # Coupled aeroelastic runs on the tiny missile (15 034 cells), from its steady flow.

@@ -41,5 +41,33 @@ expect(len(figures.peaks(*figures.spectrum(t, close, 0.0))) == 1,
 later = figures.spectrum(t, signal, 0.5)[0]
 expect(abs(later[1] - 1.0 / (4 * 4096 * dt)) < 1e-9, "the record from t = 0.5 s is padded to 4 x 4096")
 expect(len(figures.spectrum(t[:5], signal[:5], 0.0)[0]) == 0, "a record of under 8 samples gives no spectrum")
+
+# Frequencies over time: windows of a synthetic modal history whose frequency steps from
+# 15 to 16 Hz at t = 0.5 s (damping 1 %), identified by `spinflex damping --from --to`
+# (argv[1]: the spinflex binary). Windows on either side find their frequency to 1e-3
+# relative (the matrix pencil on a clean signal does far better).
+if len(sys.argv) > 1:
+    import tempfile
+    import h5py
+    folder = tempfile.mkdtemp()
+    decay = np.exp(-0.01 * 2 * np.pi * 15.0 * t)
+    eta = np.where(t < 0.5, np.cos(2 * np.pi * 15.0 * t), np.cos(2 * np.pi * 16.0 * t)) * decay
+    with h5py.File(os.path.join(folder, "synthetic_history.h5"), "w") as f:
+        history = f.create_dataset("history", data=np.column_stack([np.arange(len(t)), t]))
+        history.attrs["columns"] = np.bytes_("step,time")
+        modal = f.create_group("modal")
+        modal.create_dataset("displacement", data=eta[:, None])
+        modal.attrs["mode_numbers"] = np.array([1.0])
+        modal.attrs["frequencies_hz"] = np.array([15.0])
+    run = figures.Run(folder)
+    run.start = 0.0
+    windows = figures.identify_windows(run, sys.argv[1], 0.1)
+    expect(len(set(w[0] for w in windows)) == 19, "19 half-overlapping 0.1 s windows in 1 s, got %d"
+           % len(set(w[0] for w in windows)))
+    for centre, f_true in [(0.05, 15.0), (0.25, 15.0), (0.4, 15.0), (0.6, 16.0), (0.9, 16.0)]:
+        near = [w for w in windows if abs(w[0] - centre) < 1e-9]
+        best = max(near, key=lambda w: w[2]) if near else (centre, float("nan"), 0.0)
+        expect(abs(best[1] - f_true) < 1e-3 * f_true,
+               "window at %.2f s: %.4f Hz, true %.1f Hz" % (centre, best[1], f_true))
 print("figures: %d failed" % failures)
 sys.exit(1 if failures else 0)

@@ -368,9 +368,11 @@ namespace {
 // The Sod tube of `cells` cells integrated with dual time to t = 0.2 with the given
 // pseudo-time solver, each step converged `orders` orders; returns the global state.
 std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, int& most,
-                             const std::string& preconditioner = "scalar") {
+                             const std::string& preconditioner = "scalar",
+                             bool extrapolate_start = false, double* start_relative = nullptr) {
     DistributedMesh distributed = sod_tube(cells);
     FlowSettings settings = sod_settings();
+    settings.extrapolate_start = extrapolate_start;
     settings.pseudo_time_solver = pseudo;
     settings.krylov_iterations = 20;
     settings.krylov_tolerance = 1e-3;
@@ -382,9 +384,13 @@ std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, 
     for (int step = 0; step < cells; ++step) {
         solver.begin_physical_step(dt);
         int sub = 0;
+        double relative = 1.0;
         while (sub < 400 &&
-               solver.iterate(1e3, std::pow(10.0, -orders)).relative >= std::pow(10.0, -orders))
+               (relative = solver.iterate(1e3, std::pow(10.0, -orders)).relative) >=
+                   std::pow(10.0, -orders)) {
+            if (sub == 0 && start_relative) *start_relative += relative / cells;
             ++sub;
+        }
         most = std::max(most, sub);
         solver.end_physical_step();
     }
@@ -392,6 +398,29 @@ std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, 
 }
 
 } // namespace
+
+TEST(FlowSolver, AnExtrapolatedStartSolvesTheSameUnsteadyEquationsFromCloser) {
+    // Starting each step from 2 U^n - U^(n-1) changes the path, not the equations: the
+    // limiter stays that of U^n (evaluated with the reference residual). Evaluated at the
+    // extrapolated state instead, the two runs differ by the limiter's change (1e-3 in the
+    // missile's Q), far above the 1e-6 that 8 orders per step leave here.
+    // The start's residual, relative to that of U^n, is 1 from U^n by definition and below
+    // it from the extrapolation (averaged over the steps).
+    int most_plain = 0, most_extrapolated = 0;
+    double plain_start = 0.0, extrapolated_start = 0.0;
+    const auto plain = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_plain, "block_ilu",
+                                false, &plain_start);
+    const auto extrapolated = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0,
+                                       most_extrapolated, "block_ilu", true, &extrapolated_start);
+    const double difference = max_relative_difference(extrapolated, plain);
+    if (world().is_root())
+        std::printf("[ info ] Sod, 60 cells, 8 orders per step: start residual / that of U^n "
+                    "%.3f (extrapolated) vs %.3f; states differ by %.2e\n",
+                    extrapolated_start, plain_start, difference);
+    EXPECT_LT(difference, 1e-6);
+    EXPECT_NEAR(plain_start, 1.0, 1e-12);
+    EXPECT_LT(extrapolated_start, 0.7);
+}
 
 TEST(FlowSolver, NewtonKrylovAndLuSgsSolveTheSameUnsteadyEquations) {
     // With the limiter frozen within each step both pseudo-time solvers converge to the

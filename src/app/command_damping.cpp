@@ -2,10 +2,12 @@
 // of a coupled run's modal histories (matrix pencil), with the fit quality.
 #include "app/commands.hpp"
 #include "app/history_identification.hpp"
+#include "core/error.hpp"
 #include "io/hdf5_file.hpp"
 #include "parallel/communicator.hpp"
 
 #include <cstdio>
+#include <limits>
 #include <memory>
 
 namespace spinflex::app {
@@ -13,15 +15,18 @@ namespace {
 
 struct DampingOptions {
     std::string history, output;
-    double from_s = 0.0;
+    double from_s = 0.0, to_s = std::numeric_limits<double>::infinity();
     std::vector<int> modes;
     PencilSettings pencil;
 };
 
 int run_damping(const DampingOptions& options) {
     if (!Communicator::world().is_root()) return 0;
-    const HistoryIdentification id =
-        identify_history(options.history, options.from_s, options.modes, options.pencil);
+    if (options.to_s <= options.from_s)
+        throw Error("damping: --to " + std::to_string(options.to_s) + " s is not after --from " +
+                    std::to_string(options.from_s) + " s");
+    const HistoryIdentification id = identify_history(options.history, options.from_s,
+                                                      options.modes, options.pencil, options.to_s);
     const PencilFit& fit = id.fit;
     std::printf("%s: modes", options.history.c_str());
     for (int mode : id.modes)
@@ -74,6 +79,10 @@ Runner add_damping_command(CLI::App& app) {
         ->check(CLI::ExistingFile);
     command
         ->add_option("--from", options->from_s, "Use the samples from this time on, s (default 0)")
+        ->check(CLI::NonNegativeNumber);
+    command
+        ->add_option("--to", options->to_s,
+                     "Use the samples up to this time, s (default: the end of the run)")
         ->check(CLI::NonNegativeNumber);
     command->add_option("-o,--output", options->output, "Write the components to this HDF5 file");
     command->add_option("--modes", options->modes, "Mode numbers to use (default: all)")

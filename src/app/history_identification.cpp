@@ -12,7 +12,7 @@ namespace spinflex::app {
 
 HistoryIdentification identify_history(const std::string& path, double from_s,
                                        const std::vector<int>& modes,
-                                       const PencilSettings& settings) {
+                                       const PencilSettings& settings, double to_s) {
     const Hdf5File file(path, Hdf5Mode::read);
     if (!file.exists("/modal/displacement"))
         throw Error(path + ": no /modal/displacement (the history of a coupled run is needed)");
@@ -43,12 +43,18 @@ HistoryIdentification identify_history(const std::string& path, double from_s,
     std::size_t first = 0;
     while (first < rows && history[first * columns + t_index] < from_s - 1e-12)
         ++first;
-    const std::size_t count = rows - first;
-    if (count < 16)
-        throw Error(path + ": " + std::to_string(count) + " samples from t = " +
-                    std::to_string(from_s) + " s on; at least 16 are needed");
+    std::size_t end = first; // one past the last sample used
+    while (end < rows && history[end * columns + t_index] <= to_s + 1e-12)
+        ++end;
+    const std::size_t count = end - first;
+    if (count < 16) {
+        std::ostringstream window;
+        window << count << " samples from t = " << from_s << " s";
+        if (std::isfinite(to_s)) window << " to " << to_s << " s";
+        throw Error(path + ": " + window.str() + "; at least 16 are needed");
+    }
     const double dt =
-        (history[(rows - 1) * columns + t_index] - history[first * columns + t_index]) /
+        (history[(end - 1) * columns + t_index] - history[first * columns + t_index]) /
         double(count - 1);
     Eigen::MatrixXd samples(Eigen::Index(channels.size()), Eigen::Index(count));
     for (std::size_t c = 0; c < channels.size(); ++c)
@@ -57,7 +63,7 @@ HistoryIdentification identify_history(const std::string& path, double from_s,
                 eta[(first + k) * modal_columns + channels[c]];
     result.fit = matrix_pencil(samples, dt, settings);
     result.from_s = history[first * columns + t_index];
-    result.to_s = history[(rows - 1) * columns + t_index];
+    result.to_s = history[(end - 1) * columns + t_index];
     result.samples = int(count);
     return result;
 }
