@@ -130,6 +130,36 @@ check "wedge, to 120 in all after a restart at 70" "${mpirun[@]}" -np 2 "$spinfl
 check "restart continues bit for bit" h5diff "$work/flow/wedge_full_checkpoint.h5" "$work/flow/wedge_second_checkpoint.h5" /fields/state /fields/state
 check "the history has one row per iteration" test -s "$work/flow/wedge_full_history.h5"
 
+# Rank counts: the steady wedge converged 10 orders on 1, 3, 4 and 8 ranks (oversubscribed)
+# gives the same state to 1e-8 of each variable's scale (measured 1e-11 to 4e-11: the
+# LU-SGS sweeps lag the ghost corrections differently, the converged equations are the
+# same).
+ranks_case() { # ranks
+  cat > "$work/ranks_$1.yaml" <<YAML
+case: ranks_$1
+mesh: {file: $meshes/wedge.msh}
+freestream: {mach: 2.5, pressure: 100000.0, temperature: 300.0}
+numerics: {flux: roe, order: 2}
+boundaries: {wall: slip_wall, inflow: supersonic_inflow, top: farfield, outflow: supersonic_outflow, symmetry: symmetry}
+time: {mode: steady, cfl: 50, cfl_start: 2, cfl_ramp_iterations: 100, max_iterations: 1500, residual_drop_orders: 10}
+forces: {marker: wall, reference_point: [0, 0, 0], reference_area: 1.0, reference_length: 1.0}
+output: {directory: $work/ranks, progress_every: 500}
+YAML
+}
+for ranks in 1 3 4 8; do
+  ranks_case $ranks
+  check "steady wedge converged on $ranks rank(s)" "${mpirun[@]}" --bind-to none -np $ranks "$spinflex" run "$work/ranks_$ranks.yaml" --require-convergence
+done
+check "3, 4 and 8 ranks give the 1-rank state to 1e-8" /usr/bin/python3 -c "
+import h5py, numpy as np, sys
+state = lambda n: h5py.File('$work/ranks/ranks_%d_checkpoint.h5' % n)['/fields/state'][...]
+one = state(1)
+scale = np.abs(one).max(axis=0)
+scale[1:4] = scale[1:4].max()  # momentum: one scale (rho w is zero on the plane wedge)
+worst = max((np.abs(state(n) - one) / scale).max() for n in (3, 4, 8))
+print('largest difference / scale: %.2e' % worst)
+sys.exit(0 if worst < 1e-8 else 1)"
+
 # Unsteady: the wedge mesh spinning (dual time, BDF2, Newton-Krylov sub-iterations);
 # from the steady wedge flow, 4 steps straight, and 2 steps then a restart for 2 more,
 # end in the same bits.

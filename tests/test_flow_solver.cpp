@@ -385,9 +385,8 @@ std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, 
         solver.begin_physical_step(dt);
         int sub = 0;
         double relative = 1.0;
-        while (sub < 400 &&
-               (relative = solver.iterate(1e3, std::pow(10.0, -orders)).relative) >=
-                   std::pow(10.0, -orders)) {
+        while (sub < 400 && (relative = solver.iterate(1e3, std::pow(10.0, -orders)).relative) >=
+                                std::pow(10.0, -orders)) {
             if (sub == 0 && start_relative) *start_relative += relative / cells;
             ++sub;
         }
@@ -410,8 +409,8 @@ TEST(FlowSolver, AnExtrapolatedStartSolvesTheSameUnsteadyEquationsFromCloser) {
     double plain_start = 0.0, extrapolated_start = 0.0;
     const auto plain = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_plain, "block_ilu",
                                 false, &plain_start);
-    const auto extrapolated = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0,
-                                       most_extrapolated, "block_ilu", true, &extrapolated_start);
+    const auto extrapolated = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_extrapolated,
+                                       "block_ilu", true, &extrapolated_start);
     const double difference = max_relative_difference(extrapolated, plain);
     if (world().is_root())
         std::printf("[ info ] Sod, 60 cells, 8 orders per step: start residual / that of U^n "

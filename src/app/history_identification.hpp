@@ -1,6 +1,7 @@
 // The damped components of a run's modal history (CASE_history.h5, /modal/displacement):
 // the samples from a start time on, of the chosen modes, identified together by the matrix
-// pencil method (optionally up to an end time: a window of the run). What `spinflex damping` prints and the flutter search decides on.
+// pencil method (optionally up to an end time: a window of the run). What
+// `spinflex damping` prints and the flutter search decides on.
 #pragma once
 
 #include "analysis/matrix_pencil.hpp"

@@ -1,0 +1,37 @@
+# Steady flow about the rigid X-X missile at M = 2.5, 8 km (ISA), alpha = 2.07 deg, as
+# the starting solution of the aeroelastic runs (Li & Ye 2019, section 4). Euler, AUSM+.
+# Mesh: scripts/mesh.sh missile medium (399 462 cells; for clusters: scripts/cluster/)
+case: missile_steady_medium
+mesh:
+  file: mesh/missile_medium.msh
+freestream:
+  mach: 2.5
+  pressure: 35600.0        # Pa, ISA 8 km
+  temperature: 236.15      # K
+  angle_of_attack_deg: 2.07
+numerics:
+  flux: ausm_plus
+  order: 2
+  first_order_iterations: 200   # a robust start behind the blunt base
+  freeze_limiter_after_orders: 2.5   # the limiter chatters below that; frozen, it converges
+  limiter: venkatakrishnan
+  venkatakrishnan_k: 5.0
+boundaries:
+  wall: slip_wall          # wall_body, wall_head_fins, wall_tail_fins
+  farfield: farfield
+time:
+  mode: steady
+  cfl: 10                  # 20 diverged on one of the (non-reproducible) Gmsh meshes
+  cfl_start: 1
+  cfl_ramp_iterations: 200
+  max_iterations: 2000
+  residual_drop_orders: 6
+forces:
+  marker: wall
+  reference_point: [0.0, 0.0, 0.0]   # nose tip
+  reference_area: 0.0314159          # body cross-section pi D^2 / 4, m^2
+  reference_length: 0.2              # body diameter D, m
+output:
+  directory: ../../results/missile_steady_medium
+  progress_every: 50
+  checkpoint_every: 500
