@@ -70,9 +70,9 @@ class FlowRun {
     void report_fallbacks() const;
     int run_steady();
     int stop_early(const std::string& reason, long long completed);
-    void write_checkpoint_now(long long step) {
-        write_checkpoint(world_, mesh_, checkpoint_path_, checkpoint_fields(solver_),
-                         checkpoint_info(step, 0.0), paths_.provenance);
+    FileWriteReport write_checkpoint_now(long long step) {
+        return write_checkpoint(world_, mesh_, checkpoint_path_, checkpoint_fields(solver_),
+                                checkpoint_info(step, 0.0), paths_.provenance);
     }
 
     const Communicator& world_;
@@ -207,8 +207,9 @@ int FlowRun::run_steady() {
                 return stop_early(reason, completed);
     }
     // The checkpoint's step is the number of iterations done: a restart continues there.
-    write_checkpoint_now(completed);
-    write_fields(world_, mesh_, solver_, solution_path_, 0.0, paths_.provenance);
+    const FileWriteReport checkpoint = write_checkpoint_now(completed);
+    const FileWriteReport solution =
+        write_fields(world_, mesh_, solver_, solution_path_, 0.0, paths_.provenance);
     const Coefficients c = coefficients(solver_, case_.forces);
     const ForceSettings& forces = case_.forces;
     const double x_cp =
@@ -219,8 +220,8 @@ int FlowRun::run_steady() {
         "%+.6f, Cm_y %+.6f, centre of pressure x = %.4f m; wind axes CL %+.6f CD %+.6f\n",
         elapsed(), converged ? "converged" : "NOT converged", completed - first,
         -std::log10(residual.relative), c.cx, c.cy, c.cz, c.cmy, x_cp, w.cl, w.cd);
-    log("[%8.2f s] wrote %s, %s and the history\n", elapsed(), solution_path_.c_str(),
-        checkpoint_path_.c_str());
+    log("[%8.2f s] wrote %s, %s and the history\n", elapsed(), describe(solution).c_str(),
+        describe(checkpoint).c_str());
     if (!converged)
         log("[%8.2f s] note: time.max_iterations %lld came before the %.1f orders of "
             "time.residual_drop_orders (the result is written; raise max_iterations and continue "
@@ -231,12 +232,13 @@ int FlowRun::run_steady() {
 }
 
 int FlowRun::stop_early(const std::string& reason, long long completed) {
-    write_checkpoint_now(completed);
-    write_fields(world_, mesh_, solver_, solution_path_, 0.0, paths_.provenance);
+    const FileWriteReport checkpoint = write_checkpoint_now(completed);
+    const FileWriteReport solution =
+        write_fields(world_, mesh_, solver_, solution_path_, 0.0, paths_.provenance);
     log("[%8.2f s] %s: stopped after %lld iterations, before convergence; wrote %s and %s "
         "(continue with spinflex run CASE --restart %s)\n",
-        elapsed(), reason.c_str(), completed, checkpoint_path_.c_str(), solution_path_.c_str(),
-        checkpoint_path_.c_str());
+        elapsed(), reason.c_str(), completed, describe(checkpoint).c_str(),
+        describe(solution).c_str(), checkpoint_path_.c_str());
     return kStoppedExitCode;
 }
 

@@ -108,8 +108,9 @@ void check_restart_state(const FlowSolver& solver, const std::string& path) {
     }
 }
 
-void write_fields(const Communicator& world, const DistributedMesh& mesh, FlowSolver& solver,
-                  const std::string& path, double time, const Provenance& provenance) {
+FileWriteReport write_fields(const Communicator& world, const DistributedMesh& mesh,
+                             FlowSolver& solver, const std::string& path, double time,
+                             const Provenance& provenance) {
     const Mesh& m = mesh.mesh;
     const std::vector<double>& state = std::as_const(solver).state();
     std::vector<double> density(m.cell_count()), velocity(std::size_t(m.cell_count()) * 3),
@@ -122,12 +123,12 @@ void write_fields(const Communicator& world, const DistributedMesh& mesh, FlowSo
         mach[c] = norm(q.velocity) / sound_speed(q, solver.settings().gas);
     }
     const std::vector<double> cp = solver.pressure_coefficients();
-    write_solution(world, mesh, path,
-                   {{"density", density, 1},
-                    {"velocity", velocity, 3},
-                    {"pressure", pressure, 1},
-                    {"mach", mach, 1}},
-                   {{"pressure_coefficient", cp, 1}}, time, &provenance);
+    return write_solution(world, mesh, path,
+                          {{"density", density, 1},
+                           {"velocity", velocity, 3},
+                           {"pressure", pressure, 1},
+                           {"mach", mach, 1}},
+                          {{"pressure_coefficient", cp, 1}}, time, &provenance);
 }
 
 } // namespace spinflex::app

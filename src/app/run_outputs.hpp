@@ -5,6 +5,7 @@
 
 #include "core/yaml_config.hpp"
 #include "flow/flow_config.hpp"
+#include "io/collective_write.hpp"
 #include "io/provenance.hpp"
 
 #include <Eigen/Dense>
@@ -90,7 +91,8 @@ std::string case_name(const ConfigSection& root, const std::string& config_path)
 // CollectiveError naming the file and the first bad cell. Collective.
 void check_restart_state(const FlowSolver& solver, const std::string& path);
 
-void write_fields(const Communicator& world, const DistributedMesh& mesh, FlowSolver& solver,
-                  const std::string& path, double time, const Provenance& provenance);
+FileWriteReport write_fields(const Communicator& world, const DistributedMesh& mesh,
+                             FlowSolver& solver, const std::string& path, double time,
+                             const Provenance& provenance);
 
 } // namespace spinflex::app

@@ -41,9 +41,10 @@ class UnsteadyRun {
     void open_history();
     void record(const StepReport& report);
     void log_progress(const StepReport& report);
-    void write_step_checkpoint(const std::vector<double>& current,
-                               const std::vector<double>& previous,
-                               const ComponentStates& components);
+    // (the report is also kept: the last checkpoint's, for the final log line)
+    FileWriteReport write_step_checkpoint(const std::vector<double>& current,
+                                          const std::vector<double>& previous,
+                                          const ComponentStates& components);
     void write_surface(long long step);
     FrameCoefficients frame_coefficients();
     int stop_early(const std::string& reason);
@@ -54,6 +55,7 @@ class UnsteadyRun {
     DistributedMesh& mesh_;
     FlowCase case_;
     const FlowRunPaths& paths_;
+    FileWriteReport last_checkpoint_;
     const RunLog log;
     std::optional<CoupledCase> coupled_;
     MovingParts parts_;
@@ -346,9 +348,9 @@ void UnsteadyRun::log_progress(const StepReport& report) {
         per_step * double(steps - report.step));
 }
 
-void UnsteadyRun::write_step_checkpoint(const std::vector<double>& current,
-                                        const std::vector<double>& previous,
-                                        const ComponentStates& components) {
+FileWriteReport UnsteadyRun::write_step_checkpoint(const std::vector<double>& current,
+                                                   const std::vector<double>& previous,
+                                                   const ComponentStates& components) {
     std::vector<CellField> fields{{"state", current, 5}};
     if (!previous.empty()) fields.push_back({"state_n", previous, 5});
     const long long step = step_->step();
@@ -359,8 +361,8 @@ void UnsteadyRun::write_step_checkpoint(const std::vector<double>& current,
                         false,
                         0.0,
                         freestream_record(case_)};
-    write_checkpoint(world_, mesh_, paths_.path("_checkpoint.h5"), fields, info, paths_.provenance,
-                     components);
+    return last_checkpoint_ = write_checkpoint(world_, mesh_, paths_.path("_checkpoint.h5"), fields,
+                                               info, paths_.provenance, components);
 }
 
 void UnsteadyRun::write_surface(long long step) {
@@ -397,13 +399,14 @@ void UnsteadyRun::fail_in_step(const std::exception& error, bool flow_diverged,
 }
 
 int UnsteadyRun::stop_early(const std::string& reason) {
-    write_step_checkpoint(std::as_const(*solver_).state(), solver_->previous_state(),
-                          step_->save());
-    write_fields(world_, mesh_, *solver_, paths_.path(".h5"), step_->time(), paths_.provenance);
+    const FileWriteReport checkpoint = write_step_checkpoint(
+        std::as_const(*solver_).state(), solver_->previous_state(), step_->save());
+    const FileWriteReport solution =
+        write_fields(world_, mesh_, *solver_, paths_.path(".h5"), step_->time(), paths_.provenance);
     log("[%8.2f s] %s: stopped after step %lld of %d (t = %.6g s); wrote %s and %s (continue "
         "with spinflex run CASE --restart %s)\n",
         elapsed(), reason.c_str(), step_->step(), case_.time.steps, step_->time(),
-        paths_.path("_checkpoint.h5").c_str(), paths_.path(".h5").c_str(),
+        describe(checkpoint).c_str(), describe(solution).c_str(),
         paths_.path("_checkpoint.h5").c_str());
     return kStoppedExitCode;
 }
@@ -465,9 +468,10 @@ int UnsteadyRun::run() {
         for (const auto& observer : observers_)
             observer(report);
     }
-    write_fields(world_, mesh_, *solver_, paths_.path(".h5"), step_->time(), paths_.provenance);
-    log("[%8.2f s] wrote %s, %s and the history%s%s\n", elapsed(), paths_.path(".h5").c_str(),
-        paths_.path("_checkpoint.h5").c_str(), surface_ ? "; wall series " : "",
+    const FileWriteReport solution =
+        write_fields(world_, mesh_, *solver_, paths_.path(".h5"), step_->time(), paths_.provenance);
+    log("[%8.2f s] wrote %s, %s and the history%s%s\n", elapsed(), describe(solution).c_str(),
+        describe(last_checkpoint_).c_str(), surface_ ? "; wall series " : "",
         surface_ ? surface_->xdmf_path().c_str() : "");
     if (solver_->krylov_fallbacks() > 0)
         log("[%8.2f s] note: %lld Newton-Krylov iterations gave a non-finite step and fell back to "

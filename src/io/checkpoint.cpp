@@ -42,13 +42,13 @@ ComponentStates root_components(const Communicator& communicator, const Componen
 
 } // namespace
 
-void write_checkpoint(const Communicator& communicator, const DistributedMesh& distributed,
-                      const std::string& path, const std::vector<CellField>& fields,
-                      const CheckpointInfo& info, const Provenance& provenance,
-                      const ComponentStates& components) {
+FileWriteReport write_checkpoint(const Communicator& communicator,
+                                 const DistributedMesh& distributed, const std::string& path,
+                                 const std::vector<CellField>& fields, const CheckpointInfo& info,
+                                 const Provenance& provenance, const ComponentStates& components) {
     const ComponentStates shared = root_components(communicator, components);
     const Mesh& mesh = distributed.mesh;
-    write_parallel_file(communicator, path, [&](Hdf5File& file) {
+    return write_parallel_file(communicator, path, [&](Hdf5File& file) {
         std::vector<std::int64_t> rows(mesh.owned_cell_count);
         for (Index c = 0; c < mesh.owned_cell_count; ++c)
             rows[c] = mesh.cell_global_ids.empty() ? c : mesh.cell_global_ids[c];

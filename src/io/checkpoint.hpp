@@ -32,10 +32,10 @@ struct CheckpointInfo {
 };
 
 // components: rank 0's values are written (the other ranks' are ignored).
-void write_checkpoint(const Communicator& communicator, const DistributedMesh& mesh,
-                      const std::string& path, const std::vector<CellField>& fields,
-                      const CheckpointInfo& info, const Provenance& provenance = {},
-                      const ComponentStates& components = {});
+FileWriteReport write_checkpoint(const Communicator& communicator, const DistributedMesh& mesh,
+                                 const std::string& path, const std::vector<CellField>& fields,
+                                 const CheckpointInfo& info, const Provenance& provenance = {},
+                                 const ComponentStates& components = {});
 
 // Reads the named fields for the rank's cells (owned and ghosts); components per cell
 // as stored; a name ending in '?' is optional (left out of the result when the file has

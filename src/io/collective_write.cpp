@@ -3,6 +3,7 @@
 #include "core/collective_error.hpp"
 #include "io/hdf5_file.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -54,8 +55,15 @@ void CollectiveWrite::finish() const {
     throw CollectiveError(reason);
 }
 
-void write_parallel_file(const Communicator& communicator, const std::string& path,
-                         const std::function<void(Hdf5File&)>& body) {
+std::string describe(const FileWriteReport& report) {
+    char text[64];
+    std::snprintf(text, sizeof text, " (%.1f MB in %.2f s)", report.bytes / 1e6, report.seconds);
+    return report.path + text;
+}
+
+FileWriteReport write_parallel_file(const Communicator& communicator, const std::string& path,
+                                    const std::function<void(Hdf5File&)>& body) {
+    const auto start = std::chrono::steady_clock::now();
     const std::string temporary = path + ".tmp";
     CollectiveWrite guard(communicator, path);
     {
@@ -78,6 +86,11 @@ void write_parallel_file(const Communicator& communicator, const std::string& pa
     guard.finish();
     communicator.broadcast(failure);
     if (!failure.empty()) throw CollectiveError(failure);
+    FileWriteReport report{
+        path, 0.0, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+    std::error_code error;
+    if (communicator.is_root()) report.bytes = double(std::filesystem::file_size(path, error));
+    return report;
 }
 
 } // namespace spinflex

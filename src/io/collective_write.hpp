@@ -45,12 +45,21 @@ class CollectiveWrite {
 
 class Hdf5File;
 
+// What a write took: the file, its size and the wall time from the open to the rename (rank
+// 0's clock), for the run's log.
+struct FileWriteReport {
+    std::string path;
+    double bytes = 0.0, seconds = 0.0;
+};
+// "PATH (108.2 MB in 3.10 s)"
+std::string describe(const FileWriteReport& report);
+
 // Writes the parallel HDF5 file `path` through `path.tmp`: `body` writes into it (every
 // call guarded); when every rank succeeded rank 0 renames it into place (atomic on POSIX
 // file systems), else the temporary is removed and every rank throws the same
 // CollectiveError. Either way a previous file under `path` is left intact until the new
 // one is complete. Collective.
-void write_parallel_file(const Communicator& communicator, const std::string& path,
-                         const std::function<void(Hdf5File&)>& body);
+FileWriteReport write_parallel_file(const Communicator& communicator, const std::string& path,
+                                    const std::function<void(Hdf5File&)>& body);
 
 } // namespace spinflex

@@ -15,14 +15,14 @@ std::string xdmf_path_for(const std::string& h5_path) {
     return path.replace_extension(".xdmf").string();
 }
 
-void write_solution(const Communicator& communicator, const DistributedMesh& distributed,
-                    const std::string& path, const std::vector<CellField>& cell_fields,
-                    const std::vector<BoundaryField>& boundary_fields, double time,
-                    const Provenance* provenance) {
+FileWriteReport write_solution(const Communicator& communicator, const DistributedMesh& distributed,
+                               const std::string& path, const std::vector<CellField>& cell_fields,
+                               const std::vector<BoundaryField>& boundary_fields, double time,
+                               const Provenance* provenance) {
     const Mesh& mesh = distributed.mesh;
     const bool serial_mesh = mesh.cell_global_ids.empty();
     XdmfGrid volume, surface;
-    write_parallel_file(communicator, path, [&](Hdf5File& file) {
+    const FileWriteReport report = write_parallel_file(communicator, path, [&](Hdf5File& file) {
         // Nodes: written by their owner.
         write_node_field(communicator, distributed, file, "/mesh/nodes",
                          std::span<const double>(reinterpret_cast<const double*>(mesh.nodes.data()),
@@ -106,6 +106,7 @@ void write_solution(const Communicator& communicator, const DistributedMesh& dis
         write_xdmf(xdmf_path_for(path), std::filesystem::path(path).filename().string(), time,
                    {volume, surface});
     communicator.barrier();
+    return report;
 }
 
 } // namespace spinflex

@@ -3,6 +3,7 @@
 // ParaView opens directly (mixed-element volume grid and boundary surface grid).
 #pragma once
 
+#include "io/collective_write.hpp"
 #include "io/provenance.hpp"
 #include "parallel/communicator.hpp"
 #include "partition/distributed_mesh.hpp"
@@ -23,10 +24,10 @@ struct CellField {
 using BoundaryField = CellField;
 
 // Writes path (".h5") and the XDMF file path with ".xdmf" instead of ".h5".
-void write_solution(const Communicator& communicator, const DistributedMesh& mesh,
-                    const std::string& path, const std::vector<CellField>& cell_fields,
-                    const std::vector<BoundaryField>& boundary_fields = {}, double time = 0.0,
-                    const Provenance* provenance = nullptr);
+FileWriteReport write_solution(const Communicator& communicator, const DistributedMesh& mesh,
+                               const std::string& path, const std::vector<CellField>& cell_fields,
+                               const std::vector<BoundaryField>& boundary_fields = {},
+                               double time = 0.0, const Provenance* provenance = nullptr);
 
 std::string xdmf_path_for(const std::string& h5_path);
 

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "parallel/communicator.hpp"
 #include "parallel/hdf5_access.hpp"
 
 #include <algorithm>
@@ -182,6 +183,18 @@ std::vector<std::size_t> ascending_order(std::span<const std::int64_t> rows) {
 }
 } // namespace
 
+namespace {
+// Rows [first, first + count) x columns of a 1-D or 2-D dataspace (count 0: none).
+void select_block(hid_t space, std::size_t first, std::size_t count, std::size_t columns) {
+    if (count == 0) {
+        H5Sselect_none(space);
+        return;
+    }
+    const hsize_t start[2] = {first, 0}, size[2] = {count, columns};
+    H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, size, nullptr);
+}
+} // namespace
+
 template <class T>
 void Hdf5File::write_rows(const std::string& name, std::size_t global_rows, std::size_t columns,
                           std::span<const std::int64_t> rows, std::span<const T> data) const {
@@ -193,6 +206,10 @@ void Hdf5File::write_rows(const std::string& name, std::size_t global_rows, std:
                                   H5P_DEFAULT, H5P_DEFAULT),
                        H5Dclose);
         if (set.get() < 0) fail("cannot create dataset " + name);
+        if (parallel_) {
+            write_rows_in_blocks(set.get(), space.get(), global_rows, columns, rows, data);
+            return;
+        }
         const std::vector<std::size_t> order = ascending_order(rows);
         std::vector<std::int64_t> sorted_rows(rows.size());
         std::vector<T> sorted_data(rows.size() * columns);
@@ -205,12 +222,50 @@ void Hdf5File::write_rows(const std::string& name, std::size_t global_rows, std:
         const hsize_t count = rows.size() * columns;
         Hdf5Handle memory(H5Screate_simple(1, &count, nullptr), H5Sclose);
         if (rows.empty()) H5Sselect_none(memory.get());
-        Hdf5Handle transfer(parallel_ ? collective_transfer() : H5Pcreate(H5P_DATASET_XFER),
-                            H5Pclose);
+        Hdf5Handle transfer(H5Pcreate(H5P_DATASET_XFER), H5Pclose);
         if (H5Dwrite(set.get(), native_type<T>(), memory.get(), space.get(), transfer.get(),
                      sorted_data.data()) < 0)
             fail("cannot write dataset " + name);
     });
+}
+
+// A parallel file: rank r writes the contiguous block of rows [r B, (r + 1) B), B = ceil(N /
+// P), after an all-to-all that sends every row to the rank of its block. One hyperslab per
+// rank instead of a point selection of every value: HDF5 turns the points into an MPI type
+// of one entry each (the fine missile's 1.1 M-cell checkpoint and solution took 18 s; the
+// disk takes 150 MB in under a second). Rows nobody writes are zero.
+template <class T>
+void Hdf5File::write_rows_in_blocks(hid_t set, hid_t space, std::size_t global_rows,
+                                    std::size_t columns, std::span<const std::int64_t> rows,
+                                    std::span<const T> data) const {
+    const Communicator world = Communicator::world();
+    const std::size_t ranks = std::size_t(world.size());
+    const std::size_t block = std::max<std::size_t>(1, (global_rows + ranks - 1) / ranks);
+    std::vector<std::vector<std::int64_t>> send_rows(ranks);
+    std::vector<std::vector<T>> send_data(ranks);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const std::size_t to = std::min(std::size_t(rows[i]) / block, ranks - 1);
+        send_rows[to].push_back(rows[i]);
+        send_data[to].insert(send_data[to].end(), data.begin() + std::ptrdiff_t(i * columns),
+                             data.begin() + std::ptrdiff_t((i + 1) * columns));
+    }
+    const auto received_rows = world.all_to_all(send_rows);
+    const auto received_data = world.all_to_all(send_data);
+    const std::size_t first = std::min(global_rows, std::size_t(world.rank()) * block);
+    const std::size_t count = std::min(global_rows, first + block) - first;
+    std::vector<T> buffer(count * columns, T(0));
+    for (std::size_t r = 0; r < ranks; ++r)
+        for (std::size_t i = 0; i < received_rows[r].size(); ++i)
+            std::copy_n(received_data[r].begin() + std::ptrdiff_t(i * columns), columns,
+                        buffer.begin() +
+                            std::ptrdiff_t((std::size_t(received_rows[r][i]) - first) * columns));
+    select_block(space, first, count, columns);
+    const hsize_t values = count * columns;
+    Hdf5Handle memory(H5Screate_simple(1, &values, nullptr), H5Sclose);
+    if (count == 0) H5Sselect_none(memory.get());
+    Hdf5Handle transfer(collective_transfer(), H5Pclose);
+    if (H5Dwrite(set, native_type<T>(), memory.get(), space, transfer.get(), buffer.data()) < 0)
+        fail("cannot write the rows of a dataset");
 }
 
 template <class T>
@@ -385,6 +440,9 @@ std::vector<std::string> Hdf5File::read_strings(const std::string& name) const {
     template void Hdf5File::write_rows<T>(const std::string&, std::size_t, std::size_t,            \
                                           std::span<const std::int64_t>, std::span<const T>)       \
         const;                                                                                     \
+    template void Hdf5File::write_rows_in_blocks<T>(hid_t, hid_t, std::size_t, std::size_t,        \
+                                                    std::span<const std::int64_t>,                 \
+                                                    std::span<const T>) const;                     \
     template std::vector<T> Hdf5File::read_rows<T>(const std::string&,                             \
                                                    std::span<const std::int64_t>) const;
 SPINFLEX_INSTANTIATE(double)

@@ -91,6 +91,9 @@ class Hdf5File {
     void set_guard(CollectiveWrite* guard) { guard_ = guard; }
 
   private:
+    template <class T>
+    void write_rows_in_blocks(hid_t set, hid_t space, std::size_t global_rows, std::size_t columns,
+                              std::span<const std::int64_t> rows, std::span<const T> data) const;
     template <class F> void guarded(F&& write) const {
         if (guard_)
             guard_->step(write);
