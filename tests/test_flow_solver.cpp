@@ -396,6 +396,16 @@ std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, 
     return gather_global(distributed, solver.state(), 5);
 }
 
+// The largest relative difference of two Sod runs, printed with what they were.
+double reported_difference(const std::vector<double>& a, const std::vector<double>& b,
+                           const std::string& what) {
+    const double difference = max_relative_difference(a, b);
+    if (world().is_root())
+        std::printf("[ info ] Sod, 60 cells, 8 orders per step: %s; states differ by %.2e\n",
+                    what.c_str(), difference);
+    return difference;
+}
+
 } // namespace
 
 TEST(FlowSolver, AnExtrapolatedStartSolvesTheSameUnsteadyEquationsFromCloser) {
@@ -411,12 +421,10 @@ TEST(FlowSolver, AnExtrapolatedStartSolvesTheSameUnsteadyEquationsFromCloser) {
                                 false, &plain_start);
     const auto extrapolated = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_extrapolated,
                                        "block_ilu", true, &extrapolated_start);
-    const double difference = max_relative_difference(extrapolated, plain);
-    if (world().is_root())
-        std::printf("[ info ] Sod, 60 cells, 8 orders per step: start residual / that of U^n "
-                    "%.3f (extrapolated) vs %.3f; states differ by %.2e\n",
-                    extrapolated_start, plain_start, difference);
-    EXPECT_LT(difference, 1e-6);
+    char what[96];
+    std::snprintf(what, sizeof what, "start residual / that of U^n %.3f (extrapolated) vs %.3f",
+                  extrapolated_start, plain_start);
+    EXPECT_LT(reported_difference(extrapolated, plain, what), 1e-6);
     EXPECT_NEAR(plain_start, 1.0, 1e-12);
     EXPECT_LT(extrapolated_start, 0.7);
 }
@@ -429,12 +437,10 @@ TEST(FlowSolver, NewtonKrylovAndLuSgsSolveTheSameUnsteadyEquations) {
     int most_lusgs = 0, most_newton = 0;
     const auto lusgs = sod_with(PseudoTimeSolver::lu_sgs, 60, 8.0, most_lusgs);
     const auto newton = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_newton);
-    const double difference = max_relative_difference(newton, lusgs);
-    if (world().is_root())
-        std::printf("[ info ] Sod, 60 cells, 8 orders per step: LU-SGS at most %d iterations, "
-                    "Newton-Krylov at most %d Newton steps; states differ by %.2e\n",
-                    most_lusgs, most_newton, difference);
-    EXPECT_LT(difference, 1e-6);
+    const std::string what = "LU-SGS at most " + std::to_string(most_lusgs) +
+                             " iterations, Newton-Krylov at most " + std::to_string(most_newton) +
+                             " Newton steps";
+    EXPECT_LT(reported_difference(newton, lusgs, what), 1e-6);
     EXPECT_LT(most_newton, most_lusgs);
     // The block ILU preconditioner (exact first-order Roe Jacobian) changes the path only.
     int most_block = 0;
