@@ -130,6 +130,24 @@ check "wedge, to 120 in all after a restart at 70" "${mpirun[@]}" -np 2 "$spinfl
 check "restart continues bit for bit" h5diff "$work/flow/wedge_full_checkpoint.h5" "$work/flow/wedge_second_checkpoint.h5" /fields/state /fields/state
 check "the history has one row per iteration" test -s "$work/flow/wedge_full_history.h5"
 
+# A run whose sub-iterations stop converging ends with an error instead of running on
+# into a divergence (one LU-SGS sub-iteration per step falls 0.4-0.5 orders), and writes
+# no checkpoint within the unconverged steps.
+cat > "$work/unconverged.yaml" <<YAML
+case: unconverged
+mesh: {file: $meshes/wedge.msh}
+restart: {file: $work/flow/wedge_full_checkpoint.h5}
+freestream: {mach: 2.5, pressure: 100000.0, temperature: 300.0}
+numerics: {flux: ausm_plus, order: 2}
+boundaries: {wall: slip_wall, inflow: supersonic_inflow, top: farfield, outflow: supersonic_outflow, symmetry: symmetry}
+time: {mode: unsteady, time_step: 2.0e-5, steps: 20, cfl: 5, max_subiterations: 1, subiteration_drop_orders: 3}
+motion: {type: spin, spin_rate: 5.0, centre_of_mass: [0.5, 0.0, 0.0]}
+output: {directory: $work/unconverged, progress_every: 1, checkpoint_every: 2}
+YAML
+check "unconverged steps end the run" expect_exit 1 "${mpirun[@]}" -np 2 "$spinflex" run "$work/unconverged.yaml"
+check_output "saying so, with the orders of each step" "$work/err.txt" "the sub-iterations fell less than 1.00 orders in 5 consecutive steps (steps 1-5: 0\.[0-9]*, .*): stopped before the flow diverges"
+check "and writing no checkpoint within them" test ! -e "$work/unconverged/unconverged_checkpoint.h5"
+
 # Rank counts: the steady wedge converged 10 orders on 1, 3, 4 and 8 ranks (oversubscribed)
 # gives the same state to 1e-8 of each variable's scale (measured 1e-11 to 4e-11: the
 # LU-SGS sweeps lag the ghost corrections differently, the converged equations are the
@@ -340,7 +358,7 @@ p = 0.4 * (e - 0.5 * (m * m).sum(axis=1) / rho)
 mach = np.sqrt((m * m).sum(axis=1)) / rho / np.sqrt(1.4 * p / rho)
 sys.exit(0 if rho.min() > 0 and p.min() > 0 and mach.max() <= 2.52 else 1)"
 spin_case spin_diverging 20
-sed -i 's/krylov_iterations: 5}/krylov_iterations: 5, max_mach: 2.505}/' "$work/spin_diverging.yaml"
+sed -i 's/subiteration_start: extrapolated}/subiteration_start: extrapolated, max_mach: 2.505}/' "$work/spin_diverging.yaml"
 check "a diverging unsteady run ends with exit 1" expect_exit 1 "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_diverging.yaml"
 check_output "naming the step and the checkpoint before it" "$work/err.txt" "in step 0; .*spin_diverging_checkpoint.h5 holds the flow before that step"
 sed -i 's/time_step: 2.0e-5/time_step: 3.0e-5/' "$work/spin_second.yaml"

@@ -41,6 +41,7 @@ class UnsteadyRun {
     void open_history();
     void record(const StepReport& report);
     void log_progress(const StepReport& report);
+    void check_convergence(const StepReport& report);
     // (the report is also kept: the last checkpoint's, for the final log line)
     FileWriteReport write_step_checkpoint(const std::vector<double>& current,
                                           const std::vector<double>& previous,
@@ -56,6 +57,8 @@ class UnsteadyRun {
     FlowCase case_;
     const FlowRunPaths& paths_;
     FileWriteReport last_checkpoint_;
+    long long last_checkpoint_step_ = -1;
+    std::vector<double> unconverged_; // orders of the current run of unconverged steps
     const RunLog log;
     std::optional<CoupledCase> coupled_;
     MovingParts parts_;
@@ -330,6 +333,38 @@ void UnsteadyRun::record(const StepReport& report) {
     histories_[4]->append(to_vector(total));
 }
 
+void UnsteadyRun::check_convergence(const StepReport& report) {
+    const TimeSettings& time = case_.time;
+    if (time.max_unconverged_steps <= 0) return;
+    if (report.residual_drop_orders >= time.unconverged_below_orders) {
+        unconverged_.clear();
+        return;
+    }
+    unconverged_.push_back(report.residual_drop_orders);
+    if (int(unconverged_.size()) < time.max_unconverged_steps) return;
+    auto text = [](double value) {
+        char buffer[32];
+        std::snprintf(buffer, sizeof buffer, "%.2f", value);
+        return std::string(buffer);
+    };
+    std::string orders;
+    for (double o : unconverged_)
+        orders += (orders.empty() ? "" : ", ") + text(o);
+    const long long first = report.step - (long long)unconverged_.size() + 1;
+    throw CollectiveError(
+        "the sub-iterations fell less than " + text(time.unconverged_below_orders) + " orders in " +
+        std::to_string(unconverged_.size()) + " consecutive steps (steps " + std::to_string(first) +
+        "-" + std::to_string(report.step) + ": " + orders +
+        " orders): stopped before the flow diverges; " +
+        (last_checkpoint_step_ >= 0
+             ? paths_.path("_checkpoint.h5") + " holds step " +
+                   std::to_string(last_checkpoint_step_) +
+                   ", written before them (restart from it with more max_subiterations, a "
+                   "lower CFL number or a smaller time step)"
+             : std::string("no checkpoint was written in this run")) +
+        " (time.max_unconverged_steps, time.unconverged_below_orders)");
+}
+
 void UnsteadyRun::log_progress(const StepReport& report) {
     const long long steps = case_.time.steps;
     if (report.step % paths_.progress_every != 0 && report.step != steps) return;
@@ -361,6 +396,7 @@ FileWriteReport UnsteadyRun::write_step_checkpoint(const std::vector<double>& cu
                         false,
                         0.0,
                         freestream_record(case_)};
+    last_checkpoint_step_ = step_->step();
     return last_checkpoint_ = write_checkpoint(world_, mesh_, paths_.path("_checkpoint.h5"), fields,
                                                info, paths_.provenance, components);
 }
@@ -441,8 +477,11 @@ int UnsteadyRun::run() {
 
     observers_.push_back([this](const StepReport& r) { record(r); });
     observers_.push_back([this](const StepReport& r) { log_progress(r); });
+    observers_.push_back([this](const StepReport& r) { check_convergence(r); });
     observers_.push_back([this, &time](const StepReport& r) {
-        if ((paths_.checkpoint_every > 0 && r.step % paths_.checkpoint_every == 0) ||
+        // (no checkpoint within a run of unconverged steps: the last one stays before it)
+        if ((paths_.checkpoint_every > 0 && r.step % paths_.checkpoint_every == 0 &&
+             unconverged_.empty()) ||
             r.step == time.steps)
             write_step_checkpoint(std::as_const(*solver_).state(), solver_->previous_state(),
                                   step_->save());

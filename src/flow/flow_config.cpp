@@ -190,7 +190,8 @@ FlowCase read_flow_case(const ConfigSection& root) {
     const ConfigSection time = root.section("time");
     time.allow_only({"mode", "cfl", "cfl_start", "cfl_ramp_iterations", "max_iterations",
                      "residual_drop_orders", "time_step", "steps", "max_subiterations",
-                     "subiteration_drop_orders"});
+                     "subiteration_drop_orders", "max_unconverged_steps",
+                     "unconverged_below_orders"});
     TimeSettings& t = result.time;
     const std::string mode = time.text("mode");
     if (mode != "steady" && mode != "unsteady") time.fail("mode", "must be steady or unsteady");
@@ -211,6 +212,11 @@ FlowCase read_flow_case(const ConfigSection& root) {
         t.subiteration_drop_orders =
             time.number("subiteration_drop_orders", t.subiteration_drop_orders);
         positive(time, "subiteration_drop_orders", t.subiteration_drop_orders,
+                 "orders of magnitude");
+        t.max_unconverged_steps = time.count("max_unconverged_steps", t.max_unconverged_steps, 0);
+        t.unconverged_below_orders =
+            time.number("unconverged_below_orders", t.unconverged_below_orders);
+        positive(time, "unconverged_below_orders", t.unconverged_below_orders,
                  "orders of magnitude");
     }
 

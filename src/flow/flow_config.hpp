@@ -13,7 +13,8 @@
 //   boundaries: {MARKER: slip_wall | symmetry | farfield | supersonic_inflow | supersonic_outflow}
 //   time:       {mode: steady | unsteady, cfl, cfl_start, cfl_ramp_iterations,
 //                max_iterations, residual_drop_orders,                      (steady)
-//                time_step, steps, max_subiterations, subiteration_drop_orders} (unsteady)
+//                time_step, steps, max_subiterations, subiteration_drop_orders,
+//                max_unconverged_steps, unconverged_below_orders}          (unsteady)
 //   motion:     {type: none | spin, spin_rate, centre_of_mass}               (prescribed)
 //   forces:     {marker, reference_point, reference_area, reference_length}
 // Angles are given in degrees in the file and converted to radians here.
@@ -37,6 +38,12 @@ struct TimeSettings {
     int steps = 0;
     int max_subiterations = 20;
     double subiteration_drop_orders = 3.0;
+    // A run whose steps fall less than unconverged_below_orders in this many consecutive
+    // steps is stopped with an error (0: never), keeping the last checkpoint written before
+    // them: the coupled missile without spin lost its sub-iteration convergence at step
+    // 2899 and, still running, diverged within 17 steps to a mesh turned inside out.
+    int max_unconverged_steps = 5;
+    double unconverged_below_orders = 1.0;
     double cfl_at(int iteration) const; // ramp from cfl_start to cfl
 };
 
