@@ -1,0 +1,61 @@
+# The no-spin run again from its step-1596 checkpoint, 2 ranks throughout (the first run
+# diverged at step 2899 on a round-off knife edge, docs/validation.md); continue it with
+#   mpirun -np 2 build/spinflex run cases/missile/aeroelastic_nospin_coarse_rerun.yaml \
+#     --restart results/missile_aeroelastic_nospin_coarse_rerun/nospin_rerun_checkpoint.h5
+# (checkpoint every 100 steps, no wall snapshots). Stopped at step 3222 (t = 0.6444 s).
+# The flexible X-X missile without spin, coupled (Li & Ye 2019, section 4):
+# M 2.5, 8 km, alpha 2.07 deg, AUSM+, 8 elastic modes (cases/missile/structure.yaml),
+# eta_1(0) = 1 (the paper's start: a nose deflection of 0.118 m on this model), dt 2e-4 s,
+# 5000 steps = 1 s of flight.
+#   run cases/missile/steady_coarse.yaml first (its checkpoint is the start here)
+# The spin starts impulsively from the steady flow at t = 0 (the same in the no-spin case,
+# at rate 0); the structure moves from the first step.
+case: nospin_rerun
+mesh:
+  file: mesh/missile_coarse.msh
+restart:
+  file: ../../results/missile_steady_coarse/missile_steady_coarse_checkpoint.h5
+freestream:
+  mach: 2.5
+  pressure: 35600.0
+  temperature: 236.15
+  angle_of_attack_deg: 2.07
+numerics:
+  flux: ausm_plus
+  order: 2
+  limiter: venkatakrishnan
+  pseudo_time_solver: newton_krylov   # see spin_coarse.yaml
+  krylov_iterations: 8
+  krylov_tolerance: 0.03
+  preconditioner: block_ilu
+boundaries:
+  wall: slip_wall
+  farfield: farfield
+time:
+  mode: unsteady
+  time_step: 2.0e-4          # s
+  steps: 5000
+  cfl: 1000
+  max_subiterations: 20
+  subiteration_drop_orders: 3
+motion:
+  type: spin                 # the same rigid motion as aeroelastic_spin_coarse.yaml, at rate 0
+  spin_rate: 0.0
+structure:
+  file: structure.yaml
+aeroelastic:
+  initial_displacement: [1, 0, 0, 0, 0, 0, 0, 0]   # eta_1(0) = 1, all eta'(0) = 0
+  mesh_motion:
+    basis: wendland_c2
+    support_radius: 2.4      # m, half the wall's extent: the body bends as a whole
+    tolerance: 1.0e-3
+forces:
+  marker: wall
+  reference_point: [0.0, 0.0, 0.0]
+  reference_area: 0.0314159
+  reference_length: 0.2
+output:
+  directory: ../../results/missile_aeroelastic_nospin_coarse_rerun
+  progress_every: 50
+  checkpoint_every: 100
+  fields_every: 0
