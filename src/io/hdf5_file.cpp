@@ -181,9 +181,7 @@ std::vector<std::size_t> ascending_order(std::span<const std::int64_t> rows) {
                   [&](std::size_t a, std::size_t b) { return rows[a] < rows[b]; });
     return order;
 }
-} // namespace
 
-namespace {
 // Rows [first, first + count) x columns of a 1-D or 2-D dataspace (count 0: none).
 void select_block(hid_t space, std::size_t first, std::size_t count, std::size_t columns) {
     if (count == 0) {
@@ -207,7 +205,7 @@ void Hdf5File::write_rows(const std::string& name, std::size_t global_rows, std:
                        H5Dclose);
         if (set.get() < 0) fail("cannot create dataset " + name);
         if (parallel_) {
-            write_rows_in_blocks(set.get(), space.get(), global_rows, columns, rows, data);
+            write_rows_in_blocks(name, set.get(), space.get(), global_rows, columns, rows, data);
             return;
         }
         const std::vector<std::size_t> order = ascending_order(rows);
@@ -235,8 +233,9 @@ void Hdf5File::write_rows(const std::string& name, std::size_t global_rows, std:
 // of one entry each (the fine missile's 1.1 M-cell checkpoint and solution took 18 s; the
 // disk takes 150 MB in under a second). Rows nobody writes are zero.
 template <class T>
-void Hdf5File::write_rows_in_blocks(hid_t set, hid_t space, std::size_t global_rows,
-                                    std::size_t columns, std::span<const std::int64_t> rows,
+void Hdf5File::write_rows_in_blocks(const std::string& name, hid_t set, hid_t space,
+                                    std::size_t global_rows, std::size_t columns,
+                                    std::span<const std::int64_t> rows,
                                     std::span<const T> data) const {
     const Communicator world = Communicator::world();
     const std::size_t ranks = std::size_t(world.size());
@@ -265,7 +264,7 @@ void Hdf5File::write_rows_in_blocks(hid_t set, hid_t space, std::size_t global_r
     if (count == 0) H5Sselect_none(memory.get());
     Hdf5Handle transfer(collective_transfer(), H5Pclose);
     if (H5Dwrite(set, native_type<T>(), memory.get(), space, transfer.get(), buffer.data()) < 0)
-        fail("cannot write the rows of a dataset");
+        fail("cannot write dataset " + name);
 }
 
 template <class T>
@@ -440,8 +439,8 @@ std::vector<std::string> Hdf5File::read_strings(const std::string& name) const {
     template void Hdf5File::write_rows<T>(const std::string&, std::size_t, std::size_t,            \
                                           std::span<const std::int64_t>, std::span<const T>)       \
         const;                                                                                     \
-    template void Hdf5File::write_rows_in_blocks<T>(hid_t, hid_t, std::size_t, std::size_t,        \
-                                                    std::span<const std::int64_t>,                 \
+    template void Hdf5File::write_rows_in_blocks<T>(const std::string&, hid_t, hid_t, std::size_t, \
+                                                    std::size_t, std::span<const std::int64_t>,    \
                                                     std::span<const T>) const;                     \
     template std::vector<T> Hdf5File::read_rows<T>(const std::string&,                             \
                                                    std::span<const std::int64_t>) const;

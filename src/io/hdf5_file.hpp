@@ -92,7 +92,8 @@ class Hdf5File {
 
   private:
     template <class T>
-    void write_rows_in_blocks(hid_t set, hid_t space, std::size_t global_rows, std::size_t columns,
+    void write_rows_in_blocks(const std::string& name, hid_t set, hid_t space,
+                              std::size_t global_rows, std::size_t columns,
                               std::span<const std::int64_t> rows, std::span<const T> data) const;
     template <class F> void guarded(F&& write) const {
         if (guard_)
