@@ -130,6 +130,32 @@ check "wedge, to 120 in all after a restart at 70" "${mpirun[@]}" -np 2 "$spinfl
 check "restart continues bit for bit" h5diff "$work/flow/wedge_full_checkpoint.h5" "$work/flow/wedge_second_checkpoint.h5" /fields/state /fields/state
 check "the history has one row per iteration" test -s "$work/flow/wedge_full_history.h5"
 
+# LU-SGS until the limiter freezes, then Newton-Krylov at an adaptive CFL: 12 orders in a
+# few Newton steps (LU-SGS alone stops at 120 iterations above, short of them); a restart
+# within the Newton phase continues bit for bit (the CFL control's state is checkpointed).
+hybrid_case() { # name iterations [restart file]
+  flow_case "$1" "$2" "${3:-}"
+  sed -i -e 's/^numerics: .*/numerics: {flux: roe, order: 2, freeze_limiter_after_orders: 2, pseudo_time_solver: lu_sgs_then_newton_krylov, preconditioner: block_ilu, krylov_iterations: 20}/' \
+    -e 's/residual_drop_orders: 12}/residual_drop_orders: 12, cfl_adaptation: residual, cfl_max: 10000}/' "$work/$1.yaml"
+}
+hybrid_case wedge_hybrid 300
+check "wedge, LU-SGS then Newton-Krylov" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_hybrid.yaml"
+check_output "converges 12 orders within 100 iterations" "$work/out.txt" "converged after [0-9]\{2\} iterations: residual fell 1[2-9]"
+check_output "the Newton iterations adapt the CFL (to cfl_max 1e4 at the end)" "$work/out.txt" "CFL 1e+04  "
+hybrid_case wedge_hybrid_first 66
+check "the same to iteration 66 (Newton since about 61)" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_hybrid_first.yaml"
+hybrid_case wedge_hybrid_second 300 "$work/flow/wedge_hybrid_first_checkpoint.h5"
+check "and restarted there" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_hybrid_second.yaml"
+check "the adaptive-CFL restart continues bit for bit" h5diff "$work/flow/wedge_hybrid_checkpoint.h5" "$work/flow/wedge_hybrid_second_checkpoint.h5" /fields/state /fields/state
+hybrid_case bad_hybrid 10
+sed -i -e 's/freeze_limiter_after_orders: 2, //' "$work/bad_hybrid.yaml"
+check "LU-SGS then Newton-Krylov without a limiter freeze is refused" expect_exit 1 "$spinflex" run "$work/bad_hybrid.yaml"
+check_output "saying what it needs" "$work/err.txt" "bad_hybrid.yaml:5: 'numerics.pseudo_time_solver': lu_sgs_then_newton_krylov switches when the limiter freezes: it needs order 2 and freeze_limiter_after_orders"
+flow_case bad_cfl 10
+sed -i -e 's/residual_drop_orders: 12}/residual_drop_orders: 12, cfl_growth: 2}/' "$work/bad_cfl.yaml"
+check "an adaptation setting without cfl_adaptation is refused" expect_exit 1 "$spinflex" run "$work/bad_cfl.yaml"
+check_output "naming the key" "$work/err.txt" "bad_cfl.yaml:7: 'time.cfl_growth': is a setting of cfl_adaptation: residual"
+
 # A run whose sub-iterations stop converging ends with an error instead of running on
 # into a divergence (one LU-SGS sub-iteration per step falls 0.4-0.5 orders), and writes
 # no checkpoint within the unconverged steps.

@@ -3,6 +3,7 @@
 // shock, the Sod shock tube with dual time stepping against the exact Riemann solution,
 // and 1-rank versus 2-rank results.
 #include "core/constants.hpp"
+#include "flow/cfl_control.hpp"
 #include "flow/flow_solver.hpp"
 #include "flow_test_support.hpp"
 #include "io/hdf5_file.hpp"
@@ -484,6 +485,67 @@ TEST(FlowSolver, NewtonKrylovConvergesTheWedgeWithEveryPreconditioner) {
         EXPECT_LT(report.relative, 1e-10) << preconditioner;
         EXPECT_NEAR(ratio, 1.8639, 0.01 * 1.8639) << preconditioner;
     }
+}
+
+TEST(FlowSolver, LuSgsThenNewtonKrylovConvergesTheProblemLuSgsFreezesInFewerIterations) {
+    // The hybrid runs LU-SGS up to the limiter's freeze, so both runs freeze the same
+    // factors and then solve the same discrete problem: converged 10 orders, their states
+    // differ by the remaining residual (relative 1e-10 of the first one) times the
+    // problem's conditioning. Newton at the adaptive CFL must take far fewer iterations
+    // after the freeze than LU-SGS at its ramp's CFL.
+    DistributedMesh distributed = distribute_mesh(world(), test::mesh("wedge.msh"));
+    GasModel gas;
+    FlowSettings settings = wedge_settings(gas);
+    settings.freeze_limiter_after_orders = 2.0;
+    settings.krylov_iterations = 20;
+    settings.preconditioner = "block_ilu";
+    CflSettings cfl_settings;
+    cfl_settings.start = 2.0;
+    cfl_settings.ramp_end = 20.0;
+    cfl_settings.ramp_iterations = 50;
+    cfl_settings.maximum = 1e4;
+    struct Run {
+        std::vector<double> state;
+        int iterations = 0, after_freeze = 0;
+    };
+    auto run = [&](PseudoTimeSolver solver_kind, bool adaptive) {
+        settings.pseudo_time_solver = solver_kind;
+        cfl_settings.adaptive = adaptive;
+        FlowSolver solver(world(), distributed, settings);
+        CflControl cfl(cfl_settings);
+        Run result;
+        for (; result.iterations < 3000; ++result.iterations) {
+            const bool newton = solver.newton_krylov_now();
+            const ResidualReport report =
+                solver.iterate(cfl.current(result.iterations, newton), 1e-10);
+            if (report.converged) break;
+            cfl.observe(result.iterations, report.density_rms, report.second_order, newton);
+            result.after_freeze += solver.limiter_frozen() ? 1 : 0;
+        }
+        result.state = solver.state();
+        return result;
+    };
+    const Run lu_sgs = run(PseudoTimeSolver::lu_sgs, false);
+    const Run hybrid = run(PseudoTimeSolver::lu_sgs_then_newton_krylov, true);
+    ASSERT_LT(lu_sgs.iterations, 3000);
+    ASSERT_LT(hybrid.iterations, 3000);
+    // Per variable, over the free stream's density, momentum and energy (owned cells).
+    const Primitive& q = settings.freestream;
+    const double speed = norm(q.velocity);
+    const double scales[5] = {q.density, q.density * speed, q.density * speed, q.density * speed,
+                              q.pressure / (gas.gamma - 1.0) + 0.5 * q.density * speed * speed};
+    double difference = 0.0;
+    for (Index e = 0; e < 5 * distributed.mesh.owned_cell_count; ++e)
+        difference =
+            std::max(difference, std::abs(lu_sgs.state[e] - hybrid.state[e]) / scales[e % 5]);
+    difference = world().max(difference);
+    if (world().is_root())
+        std::printf("[ info ] wedge to 10 orders: LU-SGS %d iterations (%d after the freeze), "
+                    "LU-SGS then Newton-Krylov %d (%d); states differ by %.2e\n",
+                    lu_sgs.iterations, lu_sgs.after_freeze, hybrid.iterations, hybrid.after_freeze,
+                    difference);
+    EXPECT_LT(difference, 1e-7);
+    EXPECT_LT(hybrid.after_freeze * 5, lu_sgs.after_freeze);
 }
 
 TEST(FlowSolver, ForcesOfAUniformPressure) {

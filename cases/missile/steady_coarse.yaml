@@ -16,6 +16,13 @@ numerics:
   freeze_limiter_after_orders: 2.5   # the limiter chatters below that; frozen, it converges
   limiter: venkatakrishnan
   venkatakrishnan_k: 5.0
+  # LU-SGS through the start and while the limiter settles, Newton-Krylov once it is
+  # frozen: the same converged flow as LU-SGS alone (CX to 2e-6) in 460 iterations
+  # instead of 699, 12.5-17 s instead of 19.5-20 s on 2 ranks (scripts/bench-steady.sh).
+  pseudo_time_solver: lu_sgs_then_newton_krylov
+  krylov_iterations: 10
+  krylov_tolerance: 0.05
+  preconditioner: block_ilu
 boundaries:
   wall: slip_wall          # wall_body, wall_head_fins, wall_tail_fins
   farfield: farfield
@@ -24,6 +31,8 @@ time:
   cfl: 10                  # 20 diverged on one of the (non-reproducible) Gmsh meshes
   cfl_start: 1
   cfl_ramp_iterations: 200
+  cfl_adaptation: residual   # the Newton iterations: from 10, x2 per falling residual
+  cfl_max: 1000
   max_iterations: 2000
   residual_drop_orders: 6
 forces:

@@ -38,7 +38,8 @@ class FlowRun {
     FlowRun(const Communicator& world, DistributedMesh& mesh, FlowCase flow_case,
             const FlowRunPaths& paths)
         : world_(world), mesh_(mesh), case_(std::move(flow_case)), paths_(paths),
-          solver_(world, mesh, case_.flow), log(world, paths.job_start) {
+          solver_(world, mesh, case_.flow), cfl_(case_.time.steady_cfl),
+          log(world, paths.job_start) {
         std::filesystem::create_directories(paths.output_directory);
         checkpoint_path_ = paths.path("_checkpoint.h5");
         solution_path_ = paths.path(".h5");
@@ -61,7 +62,10 @@ class FlowRun {
                               solver_.iteration_count(),
                               solver_.limiter_frozen(),
                               solver_.second_order_residual_reference(),
-                              freestream_record(case_)};
+                              freestream_record(case_),
+                              cfl_.adaptive_value(),
+                              cfl_.last_residual(),
+                              cfl_.last_second_order()};
     }
 
     void restart();
@@ -80,6 +84,8 @@ class FlowRun {
     const FlowCase case_;
     const FlowRunPaths& paths_;
     FlowSolver solver_;
+    CflControl cfl_;
+    double last_cfl_ = 0.0; // the CFL number of the last iteration
     const RunLog log;
     std::string checkpoint_path_, solution_path_, history_path_;
     std::unique_ptr<Hdf5File> history_file_;
@@ -102,10 +108,14 @@ void FlowRun::restart() {
             elapsed(), path.c_str());
     solver_.set_iteration_count(info.solver_iterations);
     if (fields.count("limiter"))
-        solver_.set_limiter(std::move(fields.at("limiter")), info.limiter_frozen);
+        // A case without freeze_limiter_after_orders evaluates the limiter live, also from
+        // a checkpoint whose limiter was frozen (e.g. to converge the unfrozen problem).
+        solver_.set_limiter(std::move(fields.at("limiter")),
+                            info.limiter_frozen && case_.flow.freeze_limiter_after_orders > 0.0);
     first_iteration_ = info.step;
     if (info.residual_reference > 0.0) solver_.set_residual_reference(info.residual_reference);
     solver_.set_second_order_residual_reference(info.second_order_residual_reference);
+    cfl_.restore(info.cfl, info.cfl_last_residual, info.cfl_last_second_order);
     log("[%8.2f s] restarted from %s at iteration %lld\n", elapsed(), path.c_str(),
         first_iteration_);
 }
@@ -121,7 +131,7 @@ void FlowRun::open_history() {
         *history_file_, "/history",
         std::vector<std::string>{"iteration", "time", "residual", "relative", "subiterations",
                                  "residual_evaluations", "cx", "cy", "cz", "cmx", "cmy", "cmz",
-                                 "cl", "cd"});
+                                 "cl", "cd", "cfl"});
     if (continues) history_->keep_rows_before(double(first_iteration_));
     if (!continues) write_provenance(*history_file_, paths_.provenance);
 }
@@ -134,7 +144,7 @@ Coefficients FlowRun::record(long long iteration, const ResidualReport& residual
         history_->append(std::vector<double>{double(iteration), 0.0, residual.density_rms,
                                              residual.relative, 0.0,
                                              double(residual.residual_evaluations), c.cx, c.cy,
-                                             c.cz, c.cmx, c.cmy, c.cmz, w.cl, w.cd});
+                                             c.cz, c.cmx, c.cmy, c.cmz, w.cl, w.cd, last_cfl_});
     return c;
 }
 
@@ -147,10 +157,15 @@ void FlowRun::report_fallbacks() const {
 
 int FlowRun::run_steady() {
     const TimeSettings& time = case_.time;
+    const CflSettings& cfl = time.steady_cfl;
     log("[%8.2f s] steady run: %s flux, order %d, CFL %.3g -> %.3g over %d iterations, target "
         "%.1f orders\n",
-        elapsed(), case_.flow.flux.c_str(), case_.flow.order, time.cfl_start, time.cfl,
-        time.cfl_ramp_iterations, time.residual_drop_orders);
+        elapsed(), case_.flow.flux.c_str(), case_.flow.order, cfl.start, cfl.ramp_end,
+        cfl.ramp_iterations, time.residual_drop_orders);
+    if (cfl.adaptive)
+        log("[%8.2f s] then in the Newton-Krylov iterations an adaptive CFL within [%.3g, %.3g] "
+            "(x%.3g after a falling residual, x%.3g after a rising one)\n",
+            elapsed(), cfl.minimum, cfl.maximum, cfl.growth, cfl.cut);
     const double target = std::pow(10.0, -time.residual_drop_orders);
     // max_iterations counts from the start of the run a restart continues (as steps do).
     const long long first = first_iteration_, last_iteration = time.max_iterations;
@@ -167,7 +182,10 @@ int FlowRun::run_steady() {
     for (long long iteration = first; iteration < last_iteration; ++iteration) {
         last_good = std::as_const(solver_).state();
         try {
-            residual = solver_.iterate(time.cfl_at(int(iteration)), target);
+            const bool newton = solver_.newton_krylov_now();
+            last_cfl_ = cfl_.current(iteration, newton);
+            residual = solver_.iterate(last_cfl_, target);
+            cfl_.observe(iteration, residual.density_rms, residual.second_order, newton);
             // A residual 4 orders above its start is a divergence even while density and
             // pressure stay positive (the bounded corrections only slow it down).
             if (residual.relative > 1e4)
@@ -193,9 +211,9 @@ int FlowRun::run_steady() {
             last_logged = iteration;
             const WindCoefficients w = wind_axes(c, case_.flow.freestream.velocity);
             log("[%8.2f s] iter %6lld  res %.3e (%6.2f orders)  CX %+.5f  CY %+.5f  CZ %+.5f  "
-                "Cm_y %+.5f  CL %+.5f  CD %+.5f  %.3f s/iter  ETA %.0f s\n",
+                "Cm_y %+.5f  CL %+.5f  CD %+.5f  CFL %.3g  %.3f s/iter  ETA %.0f s\n",
                 elapsed(), iteration, residual.density_rms, -std::log10(residual.relative), c.cx,
-                c.cy, c.cz, c.cmy, w.cl, w.cd, per_iteration,
+                c.cy, c.cz, c.cmy, w.cl, w.cd, last_cfl_, per_iteration,
                 per_iteration * double(last_iteration - iteration));
         }
         if (paths_.checkpoint_every > 0 && iteration > 0 &&

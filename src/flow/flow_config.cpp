@@ -7,11 +7,6 @@
 
 namespace spinflex {
 
-double TimeSettings::cfl_at(int iteration) const {
-    if (iteration >= cfl_ramp_iterations || cfl_ramp_iterations <= 0) return cfl;
-    return cfl_start + (cfl - cfl_start) * double(iteration) / cfl_ramp_iterations;
-}
-
 bool has_flow_sections(const ConfigSection& root) {
     return root.has("freestream") || root.has("flutter") || root.has("time");
 }
@@ -28,6 +23,37 @@ void positive(const ConfigSection& section, const std::string& key, double value
               const char* unit) {
     if (!(value > 0.0) || !std::isfinite(value))
         section.fail(key, std::string("must be positive (") + unit + ")");
+}
+
+// The steady run's CFL: a ramp (cfl_start -> cfl over cfl_ramp_iterations), then, with
+// cfl_adaptation: residual, adaptive in the Newton-Krylov iterations within [cfl_min,
+// cfl_max] (cfl_control.hpp).
+void read_steady_cfl(const ConfigSection& time, TimeSettings& t) {
+    CflSettings& c = t.steady_cfl;
+    c.ramp_end = t.cfl;
+    c.start = time.number("cfl_start", std::min(1.0, t.cfl));
+    positive(time, "cfl_start", c.start, "dimensionless");
+    if (c.start > t.cfl) time.fail("cfl_start", "is above cfl (the ramp's end)");
+    c.ramp_iterations = time.count("cfl_ramp_iterations", c.ramp_iterations, 0);
+    const std::string adaptation = time.text("cfl_adaptation", "none");
+    if (adaptation != "none" && adaptation != "residual")
+        time.fail("cfl_adaptation", "must be none or residual");
+    c.adaptive = adaptation == "residual";
+    for (const char* key : {"cfl_min", "cfl_max", "cfl_growth", "cfl_cut"})
+        if (!c.adaptive && time.has(key))
+            time.fail(key, "is a setting of cfl_adaptation: residual");
+    c.minimum = time.number("cfl_min", std::min(c.minimum, t.cfl));
+    positive(time, "cfl_min", c.minimum, "dimensionless");
+    c.maximum = time.number("cfl_max", std::max(c.maximum, t.cfl));
+    positive(time, "cfl_max", c.maximum, "dimensionless");
+    if (c.minimum > t.cfl) time.fail("cfl_min", "is above cfl (where the adaptation starts)");
+    if (c.maximum < t.cfl) time.fail("cfl_max", "is below cfl (where the adaptation starts)");
+    c.growth = time.number("cfl_growth", c.growth);
+    if (!(c.growth >= 1.0 && c.growth <= 10.0))
+        time.fail("cfl_growth", "must be in [1, 10] (the factor after a falling residual)");
+    c.cut = time.number("cfl_cut", c.cut);
+    if (!(c.cut > 0.0 && c.cut < 1.0))
+        time.fail("cfl_cut", "must be in (0, 1) (the factor after a rising residual)");
 }
 
 // An angle in degrees in the file, in radians here; |angle| < 90 deg.
@@ -148,6 +174,11 @@ FlowCase read_flow_case(const ConfigSection& root) {
         } catch (const Error& error) {
             numerics.fail("pseudo_time_solver", error.what());
         }
+        if (flow.pseudo_time_solver == PseudoTimeSolver::lu_sgs_then_newton_krylov &&
+            (flow.order != 2 || !(flow.freeze_limiter_after_orders > 0.0)))
+            numerics.fail("pseudo_time_solver",
+                          "lu_sgs_then_newton_krylov switches when the limiter freezes: it needs "
+                          "order 2 and freeze_limiter_after_orders (else use newton_krylov)");
         flow.limiter_subiterations =
             numerics.count("limiter_subiterations", flow.limiter_subiterations, 0);
         const std::string start = numerics.text("subiteration_start", "previous_step");
@@ -188,19 +219,22 @@ FlowCase read_flow_case(const ConfigSection& root) {
     }
 
     const ConfigSection time = root.section("time");
-    time.allow_only({"mode", "cfl", "cfl_start", "cfl_ramp_iterations", "max_iterations",
-                     "residual_drop_orders", "time_step", "steps", "max_subiterations",
-                     "subiteration_drop_orders", "max_unconverged_steps",
-                     "unconverged_below_orders"});
+    time.allow_only({"mode", "cfl", "cfl_start", "cfl_ramp_iterations", "cfl_adaptation", "cfl_min",
+                     "cfl_max", "cfl_growth", "cfl_cut", "max_iterations", "residual_drop_orders",
+                     "time_step", "steps", "max_subiterations", "subiteration_drop_orders",
+                     "max_unconverged_steps", "unconverged_below_orders"});
     TimeSettings& t = result.time;
     const std::string mode = time.text("mode");
     if (mode != "steady" && mode != "unsteady") time.fail("mode", "must be steady or unsteady");
     t.unsteady = mode == "unsteady";
     t.cfl = time.number("cfl", t.cfl);
-    t.cfl_start = time.number("cfl_start", std::min(1.0, t.cfl));
-    t.cfl_ramp_iterations = time.count("cfl_ramp_iterations", t.cfl_ramp_iterations, 0);
     positive(time, "cfl", t.cfl, "dimensionless");
-    positive(time, "cfl_start", t.cfl_start, "dimensionless");
+    read_steady_cfl(time, t);
+    if (t.unsteady && time.has("cfl_adaptation"))
+        time.fail("cfl_adaptation", "is for steady runs (the sub-iterations run at cfl)");
+    if (t.unsteady && flow.pseudo_time_solver == PseudoTimeSolver::lu_sgs_then_newton_krylov)
+        time.fail("mode", "numerics.pseudo_time_solver lu_sgs_then_newton_krylov is for steady "
+                          "runs (use lu_sgs or newton_krylov)");
     t.max_iterations = time.count("max_iterations", t.max_iterations, 1);
     t.residual_drop_orders = time.number("residual_drop_orders", t.residual_drop_orders);
     positive(time, "residual_drop_orders", t.residual_drop_orders, "orders of magnitude");

@@ -12,6 +12,7 @@
 //                subiteration_start: previous_step | extrapolated, max_mach}
 //   boundaries: {MARKER: slip_wall | symmetry | farfield | supersonic_inflow | supersonic_outflow}
 //   time:       {mode: steady | unsteady, cfl, cfl_start, cfl_ramp_iterations,
+//                cfl_adaptation: none | residual, cfl_min, cfl_max, cfl_growth, cfl_cut,
 //                max_iterations, residual_drop_orders,                      (steady)
 //                time_step, steps, max_subiterations, subiteration_drop_orders,
 //                max_unconverged_steps, unconverged_below_orders}          (unsteady)
@@ -21,6 +22,7 @@
 #pragma once
 
 #include "core/yaml_config.hpp"
+#include "flow/cfl_control.hpp"
 #include "flow/flow_solver.hpp"
 #include "flow/flutter_freestream.hpp"
 
@@ -30,8 +32,8 @@ namespace spinflex {
 
 struct TimeSettings {
     bool unsteady = false;
-    double cfl = 10.0, cfl_start = 1.0;
-    int cfl_ramp_iterations = 100;
+    double cfl = 10.0;      // unsteady sub-iterations: the CFL; steady: the ramp's end or bound
+    CflSettings steady_cfl; // steady: the ramp (to cfl), then optionally adaptive
     int max_iterations = 2000;
     double residual_drop_orders = 6.0;
     double time_step_s = 0.0;
@@ -44,7 +46,6 @@ struct TimeSettings {
     // 2899 and, still running, diverged within 17 steps to a mesh turned inside out.
     int max_unconverged_steps = 5;
     double unconverged_below_orders = 1.0;
-    double cfl_at(int iteration) const; // ramp from cfl_start to cfl
 };
 
 // The case's one rigid motion: it moves the mesh and gives omega(t) to the structure.

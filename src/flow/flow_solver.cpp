@@ -223,6 +223,7 @@ ResidualReport FlowSolver::measure() {
         reference_residual_ = report.density_rms > 0 ? report.density_rms : 1.0;
     if (first_residual_ <= 0.0) first_residual_ = reference_residual_;
     report.relative = report.density_rms / reference_residual_;
+    report.second_order = second_order_;
     if (second_order_ && second_order_reference_ <= 0.0)
         second_order_reference_ = report.density_rms > 0 ? report.density_rms : 1.0;
     if (settings_.freeze_limiter_after_orders > 0 && !limiter_frozen_ && second_order_ &&
@@ -288,10 +289,20 @@ bool FlowSolver::second_order_now() const {
     return settings_.order == 2 && iterations_ >= settings_.first_order_iterations;
 }
 
+bool FlowSolver::newton_krylov_now() const {
+    switch (settings_.pseudo_time_solver) {
+    case PseudoTimeSolver::newton_krylov:
+        return true;
+    case PseudoTimeSolver::lu_sgs_then_newton_krylov:
+        return limiter_frozen_;
+    default:
+        return false;
+    }
+}
+
 ResidualReport FlowSolver::iterate(double cfl, double stop_below,
                                    const std::function<bool()>& stop_now) {
-    if (settings_.pseudo_time_solver == PseudoTimeSolver::newton_krylov)
-        return newton_krylov_iterate(cfl, stop_below, stop_now);
+    if (newton_krylov_now()) return newton_krylov_iterate(cfl, stop_below, stop_now);
     ResidualReport report = evaluate_residual(second_order_now());
     if (stop_requested(report, stop_below, stop_now)) return report;
     surface_current_ = false;

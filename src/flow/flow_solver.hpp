@@ -28,8 +28,12 @@ namespace spinflex {
 // How each pseudo-time iteration solves its linear system: LU-SGS alone (one symmetric
 // Gauss-Seidel sweep pair on the approximate first-order Jacobian), or a Newton step
 // whose linear system with the exact second-order Jacobian (finite-difference
-// products, limiter frozen within the step) is solved by GMRES preconditioned by LU-SGS.
-enum class PseudoTimeSolver { lu_sgs, newton_krylov };
+// products, limiter frozen within the step) is solved by GMRES preconditioned by LU-SGS
+// - or LU-SGS while the limiter is live and Newton-Krylov once it is frozen (steady
+// runs): the robust start through the transient and the limiter's settling, then
+// Newton's convergence on a fixed discrete problem (the coarse missile: 3.2 -> 6.1
+// orders in 13 Newton steps at an adaptive CFL up to 1000, where LU-SGS takes 240).
+enum class PseudoTimeSolver { lu_sgs, newton_krylov, lu_sgs_then_newton_krylov };
 PseudoTimeSolver pseudo_time_solver_from_name(const std::string& name);
 
 struct FlowSettings {
@@ -84,6 +88,7 @@ struct ResidualReport {
     double relative = 1.0;        // density_rms over the first one of the run (or the step)
     int residual_evaluations = 1; // spent by the iteration (Newton-Krylov: 1 + GMRES iterations)
     bool converged = false;       // a stop criterion held: the state was left as it was
+    bool second_order = false;    // the residual is that of the second-order scheme
 };
 
 // A cell whose density or pressure became non-positive or not finite.
@@ -127,6 +132,8 @@ class FlowSolver {
     // returns true, the state is left as it is and the report says converged. Collective.
     ResidualReport iterate(double cfl, double stop_below = 0.0,
                            const std::function<bool()>& stop_now = {});
+    // The next iteration is a Newton-Krylov step (else LU-SGS).
+    bool newton_krylov_now() const;
     // One explicit forward-Euler step with local time steps (verification only).
     ResidualReport explicit_step(double cfl);
 

@@ -17,7 +17,9 @@ namespace spinflex {
 PseudoTimeSolver pseudo_time_solver_from_name(const std::string& name) {
     if (name == "lu_sgs") return PseudoTimeSolver::lu_sgs;
     if (name == "newton_krylov") return PseudoTimeSolver::newton_krylov;
-    throw Error("unknown pseudo-time solver '" + name + "' (valid: lu_sgs, newton_krylov)");
+    if (name == "lu_sgs_then_newton_krylov") return PseudoTimeSolver::lu_sgs_then_newton_krylov;
+    throw Error("unknown pseudo-time solver '" + name +
+                "' (valid: lu_sgs, newton_krylov, lu_sgs_then_newton_krylov)");
 }
 
 namespace {

@@ -66,6 +66,12 @@ FileWriteReport write_checkpoint(const Communicator& communicator,
                              info.second_order_residual_reference);
         file.write_attribute("/", "global_cell_count", (long long)distributed.global_cell_count);
         if (!info.freestream.empty()) file.write_attribute("/", "freestream", info.freestream);
+        if (info.cfl_last_residual > 0.0) {
+            file.write_attribute("/", "cfl", info.cfl);
+            file.write_attribute("/", "cfl_last_residual", info.cfl_last_residual);
+            file.write_attribute("/", "cfl_last_second_order",
+                                 (long long)info.cfl_last_second_order);
+        }
         for (const auto& [component, state] : shared)
             for (const auto& [name, value] : state.values) {
                 if (value.empty()) continue;
@@ -113,6 +119,13 @@ read_checkpoint(const Communicator& communicator, const DistributedMesh& distrib
     info.freestream.clear();
     if (file.has_attribute("/", "freestream"))
         info.freestream = file.read_double_attributes("/", "freestream");
+    info.cfl = info.cfl_last_residual = 0.0;
+    info.cfl_last_second_order = false;
+    if (file.has_attribute("/", "cfl")) {
+        info.cfl = file.read_double_attribute("/", "cfl");
+        info.cfl_last_residual = file.read_double_attribute("/", "cfl_last_residual");
+        info.cfl_last_second_order = file.read_integer_attribute("/", "cfl_last_second_order") != 0;
+    }
     std::vector<std::int64_t> rows(mesh.cell_count());
     for (Index c = 0; c < mesh.cell_count(); ++c)
         rows[c] = mesh.cell_global_ids.empty() ? c : mesh.cell_global_ids[c];

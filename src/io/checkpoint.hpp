@@ -29,6 +29,11 @@ struct CheckpointInfo {
     // The run's free stream: rho (kg/m^3), velocity (m/s, 3), p (Pa); empty when unknown
     // (a checkpoint written before spinflex recorded it).
     std::vector<double> freestream;
+    // A steady run's CFL control: its adaptive CFL number (0: not adapting), the last
+    // residual it saw (kg/(m^3 s); 0: none recorded) and whether that was second order.
+    double cfl = 0.0;
+    double cfl_last_residual = 0.0;
+    bool cfl_last_second_order = false;
 };
 
 // components: rank 0's values are written (the other ranks' are ignored).
