@@ -5,10 +5,13 @@ sinusoid's peak to within half a padded bin (0.15 Hz for 1 s at dt 2e-4 s: 5001 
 padded to 4 x 8192) of its frequency, with its amplitude
 to the window's scalloping loss (under 1.5 % here); two components closer than 2/T (the
 Hann main lobe) are not resolved, which is why the figures also list the matrix-pencil
-identification."""
+identification. Also: the frequencies over time (synthetic 15 -> 16 Hz step) and
+scripts/join_histories.py (a run and its continuation joined row by row)."""
 import os
 import sys
+import tempfile
 
+import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "scripts"))
@@ -69,5 +72,44 @@ if len(sys.argv) > 1:
         best = max(near, key=lambda w: w[2]) if near else (centre, float("nan"), 0.0)
         expect(abs(best[1] - f_true) < 1e-3 * f_true,
                "window at %.2f s: %.4f Hz, true %.1f Hz" % (centre, best[1], f_true))
+
+# scripts/join_histories.py: a run to step 99 and its continuation from the checkpoint at
+# step 59 (rows 60..149, slightly other values: a rerun) join to rows 0..149, the first
+# run's up to 59 and the continuation's after.
+import join_histories  # noqa: E402
+with tempfile.TemporaryDirectory() as folder:
+    def write(name, steps, offset):
+        path = os.path.join(folder, name)
+        with h5py.File(path, "w") as f:
+            f.attrs["time_step_s"] = 2e-4
+            f.attrs["case"] = np.bytes_(name)
+            history = f.create_dataset("history", data=np.column_stack([steps, steps * 2e-4]),
+                                       maxshape=(None, 2))
+            history.attrs["columns"] = np.bytes_("step,time")
+            modal = f.create_group("modal")
+            modal.create_dataset("displacement", data=np.column_stack([steps + offset, -steps]))
+            modal.attrs["mode_numbers"] = np.array([1.0, 2.0])
+        return path
+    first = write("first.h5", np.arange(0.0, 100.0), 0.0)
+    second = write("second.h5", np.arange(60.0, 150.0), 0.5)
+    out = os.path.join(folder, "joined.h5")
+    join_histories.join(first, second, out, "joined")
+    with h5py.File(out, "r") as f:
+        steps, eta = f["history"][:, 0], f["modal/displacement"][:, 0]
+        expect(np.array_equal(steps, np.arange(0.0, 150.0)), "joined steps 0..149 in order")
+        expect(np.array_equal(eta[:60], np.arange(0.0, 60.0)) and
+               np.array_equal(eta[60:], np.arange(60.0, 150.0) + 0.5),
+               "the first run's rows before the continuation's first step, then the continuation's")
+        expect(f.attrs["case"] == b"joined" and f.attrs["time_step_s"] == 2e-4 and
+               "first.h5" in f.attrs["note"], "the continuation's attributes, the case name "
+               "given and a note naming both")
+        expect(list(f["modal"].attrs["mode_numbers"]) == [1.0, 2.0], "the modal attributes kept")
+    gap = write("gap.h5", np.arange(0.0, 40.0), 0.0)
+    try:
+        join_histories.join(gap, second, out)
+        expect(False, "a first run that ends before the continuation's start is refused")
+    except SystemExit as error:
+        expect("does not reach step 59" in str(error),
+               "a first run that ends before the continuation's start is refused: %s" % error)
 print("figures: %d failed" % failures)
 sys.exit(1 if failures else 0)

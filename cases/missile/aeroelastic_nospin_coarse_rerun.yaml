@@ -2,7 +2,8 @@
 # diverged at step 2899 on a round-off knife edge, docs/validation.md); continue it with
 #   mpirun -np 2 build/spinflex run cases/missile/aeroelastic_nospin_coarse_rerun.yaml \
 #     --restart results/missile_aeroelastic_nospin_coarse_rerun/nospin_rerun_checkpoint.h5
-# (checkpoint every 100 steps, no wall snapshots). Stopped at step 3222 (t = 0.6444 s).
+# (checkpoint every 100 steps, no wall snapshots). Run to step 3222 (t = 0.6444 s), then
+# continued so to step 5000 (t = 1 s; 40 min on 2 ranks beside other jobs).
 # The flexible X-X missile without spin, coupled (Li & Ye 2019, section 4):
 # M 2.5, 8 km, alpha 2.07 deg, AUSM+, 8 elastic modes (cases/missile/structure.yaml),
 # eta_1(0) = 1 (the paper's start: a nose deflection of 0.118 m on this model), dt 2e-4 s,
