@@ -1,0 +1,44 @@
+# A transonic stress case for the steady solvers (robustness issue): the rigid AGARD 445.6
+# wing at M = 0.96 and alpha = 3 deg, Euler, Roe, second order - a strong shock on the
+# upper surface that moves while the iterations run. Not a validation case (no data):
+# what is checked is that the solver either converges to a physical flow or stops
+# saying why, never reporting forces of a state with vacuum or absurd Mach cells.
+# Same free-stream density and temperature as the flutter point.
+case: agard445_alpha3_m096_coarse
+mesh:
+  file: mesh/agard445_coarse.msh
+freestream:
+  mach: 0.96
+  pressure: 7704.0          # Pa (rho = 0.0995 kg/m^3 at T = 269.8 K)
+  temperature: 269.8        # K
+  angle_of_attack_deg: 3.0
+numerics:
+  flux: roe
+  order: 2
+  limiter: venkatakrishnan
+  first_order_iterations: 20
+  freeze_limiter_after_orders: 1.5
+  pseudo_time_solver: newton_krylov
+  krylov_iterations: 20
+  krylov_tolerance: 0.05
+  preconditioner: block_ilu
+boundaries:
+  wall: slip_wall
+  symmetry: symmetry
+  farfield: farfield
+time:
+  mode: steady
+  cfl: 1000
+  cfl_start: 2
+  cfl_ramp_iterations: 30
+  max_iterations: 300
+  residual_drop_orders: 6
+forces:
+  marker: wall
+  reference_point: [0.0, 0.0, 0.0]
+  reference_area: 0.353149        # half-wing planform, m^2
+  reference_length: 0.5587        # root chord, m
+output:
+  directory: ../../results/agard445_alpha3_m096_coarse
+  progress_every: 10
+  checkpoint_every: 50
