@@ -4,6 +4,7 @@
 #include "mesh/readers/mesh_reader.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <numeric>
 #include <unordered_map>
 
@@ -26,14 +27,25 @@ std::vector<PartData> split_mesh(const Mesh& mesh, const std::vector<int>& cell_
     for (Index c = 0; c < mesh.cell_count(); ++c)
         owned[cell_part[c]].push_back(c);
     // Ghosts: every cell of another part that shares a node with an owned cell (the
-    // stencil of the least-squares gradients; it contains the face neighbours).
-    for (Index c = 0; c < mesh.cell_count(); ++c)
-        for (Index node : mesh.nodes_of_cell(c))
-            for (Index k = mesh.node_cell_offsets[node]; k < mesh.node_cell_offsets[node + 1];
-                 ++k) {
-                const Index other = mesh.node_cells[k];
-                if (cell_part[other] != cell_part[c]) ghosts[cell_part[c]].push_back(other);
-            }
+    // stencil of the least-squares gradients; it contains the face neighbours). Only the
+    // nodes whose cells lie in more than one part can give any: each cell at such a node
+    // is a ghost of every other part present there. (Looping over every cell's nodes'
+    // cells instead touched 100 M entries on the fine missile.)
+    std::vector<int> present;
+    for (Index n = 0; n < mesh.node_count(); ++n) {
+        const Index begin = mesh.node_cell_offsets[n], end = mesh.node_cell_offsets[n + 1];
+        present.clear();
+        for (Index k = begin; k < end; ++k)
+            if (std::find(present.begin(), present.end(), cell_part[mesh.node_cells[k]]) ==
+                present.end())
+                present.push_back(cell_part[mesh.node_cells[k]]);
+        if (present.size() < 2) continue;
+        for (Index k = begin; k < end; ++k) {
+            const Index cell = mesh.node_cells[k];
+            for (int p : present)
+                if (p != cell_part[cell]) ghosts[p].push_back(cell);
+        }
+    }
     // A node belongs to the part of the lowest-numbered cell that uses it.
     std::vector<int> node_owner(mesh.node_count());
     for (Index n = 0; n < mesh.node_count(); ++n)
@@ -158,35 +170,31 @@ PartData reordered(const PartData& part, const std::vector<Index>& order) {
     return result;
 }
 
-} // namespace
-
-DistributedMesh make_distributed_mesh(const Communicator& communicator, const PartData& given,
-                                      const std::string& source) {
-    // First build in the part's order to find the locality order, then build for real.
-    const DistributedMesh first = build_local_mesh(communicator, given, source);
-    return build_local_mesh(communicator, reordered(given, locality_order(first.mesh)), source);
-}
-
-DistributedMesh build_local_mesh(const Communicator& communicator, const PartData& part,
-                                 const std::string& source) {
-    DistributedMesh result;
-    result.rank = communicator.rank();
-    result.ranks = communicator.size();
-    result.global_cell_count = part.global_cell_count;
-    result.global_node_count = part.global_node_count;
-    result.global_boundary_face_count = part.global_boundary_face_count;
-    Mesh& mesh = result.mesh;
-    std::unordered_map<std::int64_t, Index> local_node;
-    local_node.reserve(part.node_global_ids.size());
-    for (std::size_t n = 0; n < part.node_global_ids.size(); ++n)
-        local_node.emplace(part.node_global_ids[n], Index(n));
-    auto to_local = [&](std::int64_t global) {
-        const auto it = local_node.find(global);
-        if (it == local_node.end())
-            throw Error(source + ": part " + std::to_string(part.part) + " uses node " +
+// A part's node numbering: global id -> local index, and the error for a node it lacks.
+class LocalNodes {
+  public:
+    LocalNodes(const PartData& part, const std::string& source) : part_(part), source_(source) {
+        index_.reserve(part.node_global_ids.size());
+        for (std::size_t n = 0; n < part.node_global_ids.size(); ++n)
+            index_.emplace(part.node_global_ids[n], Index(n));
+    }
+    Index operator()(std::int64_t global) const {
+        const auto it = index_.find(global);
+        if (it == index_.end())
+            throw Error(source_ + ": part " + std::to_string(part_.part) + " uses node " +
                         std::to_string(global) + " that it does not hold");
         return it->second;
-    };
+    }
+
+  private:
+    const PartData& part_;
+    const std::string& source_;
+    std::unordered_map<std::int64_t, Index> index_;
+};
+
+// The part's nodes and cells in local numbering (the input of build_connectivity).
+void fill_local_cells(Mesh& mesh, const PartData& part, const LocalNodes& to_local,
+                      const std::string& source) {
     mesh.nodes.resize(part.node_global_ids.size());
     for (std::size_t n = 0; n < mesh.nodes.size(); ++n)
         mesh.nodes[n] = {part.node_coordinates[3 * n], part.node_coordinates[3 * n + 1],
@@ -205,10 +213,43 @@ DistributedMesh build_local_mesh(const Communicator& communicator, const PartDat
     mesh.cell_owner_rank.assign(part.cell_owners.begin(), part.cell_owners.end());
     mesh.owned_cell_count = part.owned_cell_count;
     mesh.marker_names = part.marker_names;
+}
+
+// The part's boundary-face nodes in local numbering.
+std::vector<Index> local_boundary_nodes(const PartData& part, const LocalNodes& to_local) {
     std::vector<Index> face_nodes(part.boundary_face_nodes.size());
     for (std::size_t k = 0; k < face_nodes.size(); ++k)
         face_nodes[k] = to_local(part.boundary_face_nodes[k]);
-    build_connectivity(mesh, part.boundary_face_node_offsets, face_nodes,
+    return face_nodes;
+}
+
+} // namespace
+
+DistributedMesh make_distributed_mesh(const Communicator& communicator, const PartData& given,
+                                      const std::string& source) {
+    // First the faces in the part's order to find the locality order (no geometry, maps or
+    // halos: they are built once, in that order).
+    Mesh faces;
+    const LocalNodes to_local(given, source);
+    fill_local_cells(faces, given, to_local, source);
+    build_connectivity(faces, given.boundary_face_node_offsets,
+                       local_boundary_nodes(given, to_local), given.boundary_face_markers, source,
+                       Connectivity::faces_only);
+    return build_local_mesh(communicator, reordered(given, locality_order(faces)), source);
+}
+
+DistributedMesh build_local_mesh(const Communicator& communicator, const PartData& part,
+                                 const std::string& source) {
+    DistributedMesh result;
+    result.rank = communicator.rank();
+    result.ranks = communicator.size();
+    result.global_cell_count = part.global_cell_count;
+    result.global_node_count = part.global_node_count;
+    result.global_boundary_face_count = part.global_boundary_face_count;
+    Mesh& mesh = result.mesh;
+    const LocalNodes to_local(part, source);
+    fill_local_cells(mesh, part, to_local, source);
+    build_connectivity(mesh, part.boundary_face_node_offsets, local_boundary_nodes(part, to_local),
                        part.boundary_face_markers, source);
     for (GlobalIndex& id : mesh.boundary_face_global_ids)
         id = part.boundary_face_global_ids[id];
@@ -274,16 +315,27 @@ PartData receive_part(const Communicator& c) {
 } // namespace
 
 DistributedMesh distribute_mesh(const Communicator& communicator, const std::string& path,
-                                PartitionReport* report) {
+                                PartitionReport* report, DistributionTimes* times) {
+    using Clock = std::chrono::steady_clock;
+    auto seconds_since = [](Clock::time_point start) {
+        return std::chrono::duration<double>(Clock::now() - start).count();
+    };
+    DistributionTimes spent;
     std::string failure;
     std::vector<PartData> parts;
     PartitionReport local_report;
     if (communicator.is_root()) {
         try {
+            auto start = Clock::now();
             const Mesh mesh = read_mesh(path);
+            spent.read = seconds_since(start);
+            start = Clock::now();
             const std::vector<int> cell_part =
                 partition_cells(mesh, communicator.size(), &local_report);
+            spent.partition = seconds_since(start);
+            start = Clock::now();
             parts = split_mesh(mesh, cell_part, communicator.size());
+            spent.split = seconds_since(start);
         } catch (const std::exception& error) {
             failure = error.what();
         }
@@ -291,6 +343,7 @@ DistributedMesh distribute_mesh(const Communicator& communicator, const std::str
     communicator.broadcast(failure);
     if (!failure.empty()) throw CollectiveError(failure);
     PartData mine;
+    auto start = Clock::now();
     if (communicator.is_root()) {
         for (int r = 1; r < communicator.size(); ++r)
             send_part(communicator, parts[r], r);
@@ -299,8 +352,13 @@ DistributedMesh distribute_mesh(const Communicator& communicator, const std::str
     } else {
         mine = receive_part(communicator);
     }
+    spent.send = seconds_since(start);
     if (report) *report = local_report;
-    return make_distributed_mesh(communicator, mine, path);
+    start = Clock::now();
+    DistributedMesh result = make_distributed_mesh(communicator, mine, path);
+    spent.build = communicator.max(seconds_since(start));
+    if (times) *times = spent;
+    return result;
 }
 
 } // namespace spinflex

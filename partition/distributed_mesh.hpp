@@ -62,9 +62,19 @@ DistributedMesh make_distributed_mesh(const Communicator& communicator, const Pa
 DistributedMesh build_local_mesh(const Communicator& communicator, const PartData& part,
                                  const std::string& source_name);
 
+// Where the set-up's wall time goes, s (rank 0's clock; build: the slowest rank's).
+struct DistributionTimes {
+    double read = 0.0;      // rank 0 reads the file and builds the whole mesh's faces
+    double partition = 0.0; // METIS
+    double split = 0.0;     // rank 0 cuts the parts (owned cells, ghosts, nodes)
+    double send = 0.0;      // the parts to their ranks
+    double build = 0.0;     // each rank's faces, geometry, locality order and halos
+};
+
 // Rank 0 reads the mesh and partitions it with METIS; every rank receives its part.
 // Collective; an input error on rank 0 is raised on every rank as CollectiveError.
 DistributedMesh distribute_mesh(const Communicator& communicator, const std::string& mesh_path,
-                                PartitionReport* report = nullptr);
+                                PartitionReport* report = nullptr,
+                                DistributionTimes* times = nullptr);
 
 } // namespace spinflex

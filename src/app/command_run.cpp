@@ -116,8 +116,9 @@ int run(const RunOptions& options) {
     log(world, "[%8.2f s] case %s on %d rank(s)\n", elapsed(), config.name.c_str(), world.size());
     if (!config.partition_file.empty()) check_partition_source(world, config);
     PartitionReport report;
+    DistributionTimes times;
     DistributedMesh distributed = config.partition_file.empty()
-                                      ? distribute_mesh(world, config.mesh, &report)
+                                      ? distribute_mesh(world, config.mesh, &report, &times)
                                       : read_partition_file(world, config.partition_file);
     const Mesh& mesh = distributed.mesh;
     if (config.flow) {
@@ -125,9 +126,11 @@ int run(const RunOptions& options) {
         if (config.partition_file.empty())
             log(world,
                 "[%8.2f s] read %s (%lld cells, fingerprint %s), partitioned: edge cut %lld, "
-                "imbalance %.3f\n",
+                "imbalance %.3f (read %.2f s, METIS %.2f s, split %.2f s, send %.2f s, local "
+                "meshes %.2f s)\n",
                 elapsed(), config.mesh.c_str(), (long long)distributed.global_cell_count,
-                fingerprint.c_str(), report.edge_cut, report.load_imbalance);
+                fingerprint.c_str(), report.edge_cut, report.load_imbalance, times.read,
+                times.partition, times.split, times.send, times.build);
         else
             log(world, "[%8.2f s] read partition file %s (%lld cells, fingerprint %s)\n", elapsed(),
                 config.partition_file.c_str(), (long long)distributed.global_cell_count,

@@ -130,7 +130,8 @@ void build_node_cells(Mesh& mesh) {
 
 void build_connectivity(Mesh& mesh, const std::vector<Index>& boundary_offsets,
                         const std::vector<Index>& boundary_nodes,
-                        const std::vector<Index>& boundary_markers, const std::string& source) {
+                        const std::vector<Index>& boundary_markers, const std::string& source,
+                        Connectivity level) {
     const Index cells = mesh.cell_count();
     if (mesh.cell_global_ids.empty()) {
         mesh.owned_cell_count = cells;
@@ -234,6 +235,7 @@ void build_connectivity(Mesh& mesh, const std::vector<Index>& boundary_offsets,
     mesh.boundary_face_global_ids.resize(boundary.size());
     for (std::size_t b = 0; b < boundary.size(); ++b)
         mesh.boundary_face_global_ids[b] = as_read ? GlobalIndex(b) : boundary[b].input_index;
+    if (level == Connectivity::faces_only) return;
 
     build_cell_faces(mesh);
     build_node_cells(mesh);

@@ -112,10 +112,14 @@ Mesh build_mesh(MeshInput input, const std::string& source_name);
 // touch only ghost cells are not kept; an unmatched face of a ghost cell is dropped
 // (its neighbour lives on another rank), an unmatched face of an owned cell must be a
 // boundary face. boundary faces are given in the mesh's local node numbering.
+// faces_only: the faces and their owner/neighbour cells, no cell-face and node-cell maps
+// and no geometry (a renumbering that needs the face graph only).
+enum class Connectivity { complete, faces_only };
 void build_connectivity(Mesh& mesh, const std::vector<Index>& boundary_face_node_offsets,
                         const std::vector<Index>& boundary_face_nodes,
                         const std::vector<Index>& boundary_face_markers,
-                        const std::string& source_name);
+                        const std::string& source_name,
+                        Connectivity level = Connectivity::complete);
 
 // Recomputes face area vectors, centroids, cell volumes and centroids from the node
 // positions (after mesh motion).
