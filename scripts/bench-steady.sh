@@ -12,15 +12,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
 repeats=${1:-2}
-"$here/scripts/build.sh" >/dev/null
-build=${SPINFLEX_BUILD_DIR:-$here/build}
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-mpirun=(mpirun --oversubscribe --allow-run-as-root -np 2)
-cases="$here/cases/missile"
-mesh="$cases/mesh/missile_coarse.msh"
-[ -s "$mesh" ] || "$here/scripts/mesh.sh" missile coarse "$mesh"
-work="$here/results/bench-steady"
-mkdir -p "$work"
+. "$here/scripts/bench-common.sh" bench-steady
 for variant in lu_sgs lu_sgs_then_newton_krylov; do
   sed -e "s|file: mesh/missile_coarse.msh|file: $mesh|" -e "s|^case: .*|case: $variant|" \
       -e "s|directory: .*|directory: $work/$variant|" -e "s|checkpoint_every: 500|checkpoint_every: 0|" \

@@ -14,15 +14,7 @@ if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,10p' "$0" | se
 steps=${1:-30}
 repeats=${2:-2}
 [ "$steps" -gt 10 ] || { echo "bench-step.sh: STEPS must exceed 10 (the start transient)" >&2; exit 2; }
-"$here/scripts/build.sh" >/dev/null
-build=${SPINFLEX_BUILD_DIR:-$here/build}
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-mpirun=(mpirun --oversubscribe --allow-run-as-root -np 2)
-cases="$here/cases/missile"
-mesh="$cases/mesh/missile_coarse.msh"
-[ -s "$mesh" ] || "$here/scripts/mesh.sh" missile coarse "$mesh"
-work="$here/results/bench-step"
-mkdir -p "$work"
+. "$here/scripts/bench-common.sh" bench-step
 steady="$work/steady/missile_steady_coarse_checkpoint.h5"
 if [ ! -s "$steady" ]; then
   sed -e "s|file: mesh/missile_coarse.msh|file: $mesh|" -e "s|directory: .*|directory: $work/steady|" \
