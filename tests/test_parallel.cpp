@@ -1,6 +1,7 @@
 // Distributed mesh on 1 or 2 ranks: ownership, volumes, halo exchange of cell and
 // node fields, pre-partitioned file round trip, and parallel HDF5 output compared
-// with the serial mesh and with the file a 1-rank run wrote.
+// with the serial mesh and with the file a 1-rank run wrote; split_mesh's ghosts against
+// their definition and the faces-only build against the complete one.
 #include "core/collective_error.hpp"
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
@@ -88,6 +89,59 @@ TEST(DistributedMesh, HaloExchangeDeliversTheOwnersValues) {
     distributed.cell_halo.exchange(cells, components);
     for (Index c = mesh.owned_cell_count; c < mesh.cell_count(); ++c)
         ASSERT_EQ(cells[c * components], -double(mesh.cell_global_ids[c]));
+}
+
+TEST(SplitMesh, GhostsAreTheOtherPartsCellsSharingANodeWithAnOwnedCell) {
+    // The definition, by brute force over every owned cell's nodes' cells, against the
+    // parts split_mesh cuts (which looks at the interface nodes only), on a hybrid mesh
+    // in 4 parts.
+    const Mesh mesh = read_mesh(test::mesh("mixed_box.msh"));
+    const int parts = 4;
+    const std::vector<int> cell_part = partition_cells(mesh, parts);
+    const std::vector<PartData> split = split_mesh(mesh, cell_part, parts);
+    for (int p = 0; p < parts; ++p) {
+        std::vector<std::int64_t> expected;
+        for (Index c = 0; c < mesh.cell_count(); ++c) {
+            if (cell_part[c] != p) continue;
+            for (Index node : mesh.nodes_of_cell(c))
+                for (Index k = mesh.node_cell_offsets[node]; k < mesh.node_cell_offsets[node + 1];
+                     ++k)
+                    if (cell_part[mesh.node_cells[k]] != p) expected.push_back(mesh.node_cells[k]);
+        }
+        std::sort(expected.begin(), expected.end());
+        expected.erase(std::unique(expected.begin(), expected.end()), expected.end());
+        const PartData& part = split[p];
+        const std::vector<std::int64_t> ghosts(part.cell_global_ids.begin() + part.owned_cell_count,
+                                               part.cell_global_ids.end());
+        EXPECT_FALSE(ghosts.empty()) << "part " << p;
+        EXPECT_EQ(ghosts, expected) << "part " << p;
+    }
+}
+
+TEST(Mesh, AFacesOnlyBuildGivesTheFacesOfTheCompleteOne) {
+    // make_distributed_mesh orders a part's owned cells from a faces-only build and then
+    // builds the part completely in that order: the order is the same as from a complete
+    // first build only if both give the same faces in the same order.
+    const Mesh complete = read_mesh(test::mesh("mixed_box.msh"));
+    Mesh faces;
+    faces.nodes = complete.nodes;
+    faces.cell_types = complete.cell_types;
+    faces.cell_node_offsets = complete.cell_node_offsets;
+    faces.cell_nodes = complete.cell_nodes;
+    faces.marker_names = complete.marker_names;
+    std::vector<Index> offsets{0}, nodes, markers;
+    for (Index f = complete.interior_face_count; f < complete.face_count(); ++f) {
+        for (Index node : complete.nodes_of_face(f))
+            nodes.push_back(node);
+        offsets.push_back(Index(nodes.size()));
+        markers.push_back(complete.face_marker[f]);
+    }
+    build_connectivity(faces, offsets, nodes, markers, "test", Connectivity::faces_only);
+    EXPECT_EQ(faces.interior_face_count, complete.interior_face_count);
+    EXPECT_EQ(faces.face_owner, complete.face_owner);
+    EXPECT_EQ(faces.face_neighbour, complete.face_neighbour);
+    EXPECT_EQ(faces.face_marker, complete.face_marker);
+    EXPECT_TRUE(faces.cell_volume.empty()) << "no geometry in a faces-only build";
 }
 
 TEST(PartitionFile, RoundTripEqualsOnTheFlyPartitioning) {
