@@ -223,6 +223,34 @@ TEST(FlowSolver, LimiterFreezesOnFactorsItComputed) {
     EXPECT_LT(smallest, 0.9) << "the frozen factors are the limiter's (the shock limits some)";
 }
 
+TEST(FlowSolver, WangsVenkatakrishnanLimiterConvergesTheWedgeToTheObliqueShock) {
+    // epsilon = 0.05 (range of each variable over the domain): live (never frozen), the
+    // residual falls 10 orders and the ramp's post-shock plateau is the exact one to 1 %;
+    // the domain's range is an all-reduced min/max, so 1 and 2 ranks agree to round-off
+    // (the residual's sums) - checked against the serial run's state.
+    DistributedMesh distributed = distribute_mesh(world(), test::mesh("wedge.msh"));
+    GasModel gas;
+    FlowSettings settings = wedge_settings(gas);
+    settings.limiter = Limiter::venkatakrishnan_wang;
+    settings.venkatakrishnan_k = 0.05;
+    FlowSolver solver(world(), distributed, settings);
+    ResidualReport report;
+    int iterations = 0;
+    for (; iterations < 3000 && report.relative >= 1e-10; ++iterations)
+        report = solver.iterate(std::min(50.0, 2.0 + 0.5 * iterations));
+    const double ratio = wedge_plateau_ratio(solver);
+    if (world().is_root())
+        std::printf("[ info ] wedge, Venkatakrishnan-Wang: %.1f orders in %d LU-SGS iterations, "
+                    "plateau p2/p1 = %.4f (exact 1.8639)\n",
+                    -std::log10(report.relative), iterations, ratio);
+    EXPECT_LT(report.relative, 1e-10);
+    EXPECT_FALSE(solver.limiter_frozen());
+    EXPECT_NEAR(ratio, 1.8639, 0.01 * 1.8639);
+    const auto global = gather_global(distributed, solver.state(), 5);
+    const auto serial = compare_with_serial("wedge_wang", global);
+    if (!serial.empty()) EXPECT_LT(max_relative_difference(global, serial), 1e-8);
+}
+
 TEST(FlowSolver, SupersonicWedgeMatchesTheExactObliqueShock) {
     DistributedMesh distributed = distribute_mesh(world(), test::mesh("wedge.msh"));
     GasModel gas;

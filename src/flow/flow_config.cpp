@@ -162,7 +162,10 @@ FlowCase read_flow_case(const ConfigSection& root) {
             numerics.fail(numerics.has("flux") ? "flux" : "limiter", error.what());
         }
         flow.order = numerics.count("order", 2, 1, 2);
-        flow.venkatakrishnan_k = numerics.number("venkatakrishnan_k", flow.venkatakrishnan_k);
+        // K: 5 for Venkatakrishnan's (K h)^3, 0.05 for Wang's K (range) (the usual values).
+        flow.venkatakrishnan_k = numerics.number(
+            "venkatakrishnan_k",
+            flow.limiter == Limiter::venkatakrishnan_wang ? 0.05 : flow.venkatakrishnan_k);
         positive(numerics, "venkatakrishnan_k", flow.venkatakrishnan_k, "dimensionless");
         flow.freeze_limiter_after_orders = numerics.number("freeze_limiter_after_orders", 0.0);
         flow.lusgs_relaxation = numerics.number("lusgs_relaxation", 1.0);

@@ -54,7 +54,9 @@ void FlowSolver::update_geometry_caches() {
         stencil_ = node_stencil(distributed_.mesh);
     compute_least_squares_coefficients(distributed_.mesh, stencil_);
     const Mesh& mesh = distributed_.mesh;
-    venkatakrishnan_scales_ = venkatakrishnan_scales(mesh, settings_.venkatakrishnan_k);
+    venkatakrishnan_scales_ = settings_.limiter == Limiter::venkatakrishnan_wang
+                                  ? std::vector<double>(std::size_t(mesh.owned_cell_count), 1.0)
+                                  : venkatakrishnan_scales(mesh, settings_.venkatakrishnan_k);
     face_area_.resize(mesh.face_count());
     face_unit_normal_.resize(mesh.face_count());
     surface_current_ = false;
@@ -119,12 +121,33 @@ void FlowSolver::compute_boundary_ghosts() {
     }
 }
 
+// Wang's epsilon of each primitive variable: K (largest - least over all owned cells).
+void FlowSolver::wang_epsilons(double* epsilon) const {
+    const Mesh& mesh = distributed_.mesh;
+    double extremes[10]; // -min[5], max[5]
+    for (int k = 0; k < 5; ++k)
+        extremes[k] = extremes[5 + k] = -std::numeric_limits<double>::infinity();
+    for (Index c = 0; c < mesh.owned_cell_count; ++c)
+        for (int k = 0; k < 5; ++k) {
+            const double q = primitives_[std::size_t(c) * 5 + k];
+            extremes[k] = std::max(extremes[k], -q);
+            extremes[5 + k] = std::max(extremes[5 + k], q);
+        }
+    communicator_.max_in_place(std::span<double>(extremes, 10));
+    for (int k = 0; k < 5; ++k)
+        epsilon[k] = settings_.venkatakrishnan_k * std::max(extremes[5 + k] + extremes[k], 0.0);
+}
+
 void FlowSolver::compute_gradients() {
     const Mesh& mesh = distributed_.mesh;
     const bool limit = settings_.limiter != Limiter::none && !limiter_frozen_;
     least_squares_gradients(mesh, stencil_, primitives_, ghosts_, gradients_,
                             limit ? &bounds_ : nullptr);
-    limit_gradients(mesh, settings_.limiter, venkatakrishnan_scales_, reference_values_,
+    double wang_epsilon[5];
+    if (limit && settings_.limiter == Limiter::venkatakrishnan_wang) wang_epsilons(wang_epsilon);
+    limit_gradients(mesh, settings_.limiter, venkatakrishnan_scales_,
+                    settings_.limiter == Limiter::venkatakrishnan_wang ? wang_epsilon
+                                                                       : reference_values_,
                     primitives_, bounds_, gradients_, &frozen_limiter_, limiter_frozen_);
     distributed_.cell_halo.exchange(gradients_, 15);
 }

@@ -211,6 +211,7 @@ class FlowSolver {
     void compute_primitives();
     void compute_boundary_ghosts();
     void compute_gradients();
+    void wang_epsilons(double* epsilon) const;
     void compute_residual(); // residual_ of the owned cells (spatial + unsteady terms)
     void compute_spectral_radii();
     void spatial_residual(bool second_order);

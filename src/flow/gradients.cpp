@@ -12,9 +12,11 @@ namespace spinflex {
 
 Limiter limiter_from_name(const std::string& name) {
     if (name == "venkatakrishnan") return Limiter::venkatakrishnan;
+    if (name == "venkatakrishnan_wang") return Limiter::venkatakrishnan_wang;
     if (name == "barth_jespersen") return Limiter::barth_jespersen;
     if (name == "none") return Limiter::none;
-    throw Error("unknown limiter '" + name + "' (valid: venkatakrishnan, barth_jespersen, none)");
+    throw Error("unknown limiter '" + name +
+                "' (valid: venkatakrishnan, venkatakrishnan_wang, barth_jespersen, none)");
 }
 
 GradientStencil node_stencil(const Mesh& mesh) {

@@ -13,7 +13,11 @@
 
 namespace spinflex {
 
-enum class Limiter { venkatakrishnan, barth_jespersen, none };
+// venkatakrishnan: epsilon^2 = (K h)^3 times the variable's free-stream scale squared
+// (h = V^(1/3)); venkatakrishnan_wang: epsilon = K (largest - least value of the variable
+// over the whole domain) (Wang's modification, as SU2's VENKATAKRISHNAN_WANG): independent
+// of the cell size, so tiny cells (fin edges) do not limit round-off-sized extrema.
+enum class Limiter { venkatakrishnan, venkatakrishnan_wang, barth_jespersen, none };
 Limiter limiter_from_name(const std::string& name);
 
 // The members of each owned cell's stencil (CSR): the cells sharing a node with it
