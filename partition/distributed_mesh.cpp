@@ -96,6 +96,13 @@ namespace {
 
 // Reverse Cuthill-McKee order of the owned cells over their face graph: neighbouring
 // cells get close indices, so the face loops and the Gauss-Seidel sweeps stay in cache.
+// Each connected piece starts at its most upstream cell (least x: the free stream at zero
+// incidence flows along +x, core/constants.hpp), so the levels are cross-sections of the
+// flow and the order follows it. The block ILU(0) and Gauss-Seidel preconditioners of a
+// supersonic flow need that: its first-order Jacobian is then nearly triangular. Started
+// at a cell of least degree instead (the usual peripheral-cell guess), the whole coarse
+// missile on one rank gave sub-iterations that fell 2.4, 1.7, 1.3 orders in 20 Newton
+// steps at the coupled start, against 4.1, 3.2, 4.4 in 5 from the upstream end.
 std::vector<Index> locality_order(const Mesh& mesh) {
     const Index owned = mesh.owned_cell_count;
     std::vector<std::vector<Index>> neighbours(owned);
@@ -106,11 +113,18 @@ std::vector<Index> locality_order(const Mesh& mesh) {
     std::vector<Index> order;
     order.reserve(owned);
     std::vector<char> seen(owned, 0);
-    std::vector<Index> by_degree(owned);
-    std::iota(by_degree.begin(), by_degree.end(), 0);
-    std::stable_sort(by_degree.begin(), by_degree.end(),
-                     [&](Index a, Index b) { return neighbours[a].size() < neighbours[b].size(); });
-    for (Index start : by_degree) { // one breadth-first pass per connected piece
+    std::vector<double> streamwise(owned, 0.0); // x of the mean of each cell's nodes
+    for (Index c = 0; c < owned; ++c) {
+        const auto nodes = mesh.nodes_of_cell(c);
+        for (Index n : nodes)
+            streamwise[c] += mesh.nodes[n].x;
+        streamwise[c] /= double(nodes.size());
+    }
+    std::vector<Index> upstream_first(owned);
+    std::iota(upstream_first.begin(), upstream_first.end(), 0);
+    std::stable_sort(upstream_first.begin(), upstream_first.end(),
+                     [&](Index a, Index b) { return streamwise[a] < streamwise[b]; });
+    for (Index start : upstream_first) { // one breadth-first pass per connected piece
         if (seen[start]) continue;
         std::size_t head = order.size();
         order.push_back(start);

@@ -40,7 +40,8 @@ def main():
         if found:
             damping.plot(star, 0.0, "*", ms=14, color=colour)
             ratio.plot(star, star_ratio, "*", ms=14, color=colour)
-            damping.annotate("$V_f^*$ = %.4f" % star, (star, 0.0), xytext=(6, 8),
+            # one label line per table, stacked, so that close points stay readable
+            damping.annotate("$V_f^*$ = %.4f" % star, (star, 0.0), xytext=(6, 8 + 16 * k),
                              textcoords="offset points", color=colour)
     damping.axhline(0.0, color="k", lw=0.7)
     for axis in (damping, ratio):

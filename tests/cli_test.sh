@@ -152,6 +152,10 @@ hybrid_case bad_hybrid 10
 sed -i -e 's/freeze_limiter_after_orders: 2, //' "$work/bad_hybrid.yaml"
 check "LU-SGS then Newton-Krylov without a limiter freeze is refused" expect_exit 1 "$spinflex" run "$work/bad_hybrid.yaml"
 check_output "saying what it needs" "$work/err.txt" "bad_hybrid.yaml:5: 'numerics.pseudo_time_solver': lu_sgs_then_newton_krylov switches when the limiter freezes: it needs order 2 and freeze_limiter_after_orders"
+flow_case bad_refreeze 10
+sed -i -e 's/^numerics: {/numerics: {limiter_refreeze_tolerance: 0.01, /' "$work/bad_refreeze.yaml"
+check "a limiter refreeze without a limiter freeze is refused" expect_exit 1 "$spinflex" run "$work/bad_refreeze.yaml"
+check_output "saying what it needs" "$work/err.txt" "bad_refreeze.yaml:[0-9]*: 'numerics.limiter_refreeze_tolerance': refreezes a frozen limiter: it needs freeze_limiter_after_orders"
 flow_case bad_cfl 10
 sed -i -e 's/residual_drop_orders: 12}/residual_drop_orders: 12, cfl_growth: 2}/' "$work/bad_cfl.yaml"
 check "an adaptation setting without cfl_adaptation is refused" expect_exit 1 "$spinflex" run "$work/bad_cfl.yaml"
@@ -593,16 +597,18 @@ check "damping identification of a history" "$spinflex" damping "$work/agard/sea
 check_output "prints frequencies, damping ratios and the fit" "$work/out.txt" "fit quality: RMS(fit - signal) / RMS(signal) = "
 
 # The converged steady missile (coarse, 6 orders, the shipped case's numerics) on 1 and 2
-# ranks: CN to 1e-5 and CX to 5e-5 (measured 1.7e-6 and 1.7e-5: the limiter is frozen at
-# 2.5 orders, where it chatters, so the partitions freeze slightly different factors; the
-# former rule, counted from the first-order residual, gave 9e-4 in CX).
+# ranks: CN and CX to 1e-5 (issue 13). Frozen once at 2.5 orders, where the limiter
+# chatters, the partitions froze different factors (1.7e-5 in CX; the former rule, counted
+# from the first-order residual, gave 9e-4); refrozen at the converged states until no
+# factor moves by 0.01, both solve the live limiter's problem (measured 1e-6 or better).
 for n in 1 2; do
   sed -e "s|file: mesh/missile_coarse.msh|file: $meshes/missile_coarse.msh|" \
       -e "s|directory: ../../results/missile_steady_coarse|directory: $work/steady_$n|" \
       -e "s|progress_every: 50|progress_every: 1000|" "$here/cases/missile/steady_coarse.yaml" > "$work/steady_$n.yaml"
   check "the steady coarse missile on $n rank(s)" "${mpirun[@]}" -np $n "$spinflex" run "$work/steady_$n.yaml" --require-convergence
+  check_output "refreezes the limiter until it is converged too" "$work/out.txt" "the frozen problem converged (limiter check [0-9]*): the limiter of its state moves a factor by .*: the limiter is converged too"
 done
-check "gives the same CN (1e-5) and CX (5e-5) on 1 and 2 ranks" /usr/bin/python3 -c "
+check "gives the same CN and CX (1e-5) on 1 and 2 ranks" /usr/bin/python3 -c "
 import h5py, sys
 rows = []
 for n in (1, 2):
@@ -612,6 +618,23 @@ for n in (1, 2):
 dz = abs(rows[0]['cz'] - rows[1]['cz']) / abs(rows[0]['cz'])
 dx = abs(rows[0]['cx'] - rows[1]['cx']) / abs(rows[0]['cx'])
 print('CN %.2e CX %.2e' % (dz, dx))
-sys.exit(0 if dz < 1e-5 and dx < 5e-5 else 1)"
+sys.exit(0 if dz < 1e-5 and dx < 1e-5 else 1)"
+# The coupled spinning missile's violent start (eta_1(0) = 1, the shipped case's numerics)
+# on one rank: the cells' order starts at the upstream end, so the block ILU of the
+# supersonic flow is nearly exact; from a least-degree start the sub-iterations fell only
+# 2.4, 1.7, 1.3 orders in 20 Newton steps (2 ranks happened to converge).
+sed -e "s|file: mesh/missile_coarse.msh|file: $meshes/missile_coarse.msh|" -e "s|file: structure.yaml|file: $here/cases/missile/structure.yaml|" \
+    -e "s|file: ../../results/missile_steady_coarse/missile_steady_coarse_checkpoint.h5|file: $work/steady_1/missile_steady_coarse_checkpoint.h5|" \
+    -e "s|steps: 5000|steps: 3|" -e "s|fields_every: 50|fields_every: 0|" -e "s|checkpoint_every: 250|checkpoint_every: 0|" \
+    -e "s|directory: .*|directory: $work/spin_start_1|" "$here/cases/missile/aeroelastic_spin_coarse.yaml" > "$work/spin_start_1.yaml"
+check "the coupled spinning missile's start on 1 rank" "${mpirun[@]}" -np 1 "$spinflex" run "$work/spin_start_1.yaml"
+check "converges every step's 3 orders in at most 10 sub-iterations" /usr/bin/python3 -c "
+import h5py, sys
+f = h5py.File('$work/spin_start_1/missile_aeroelastic_spin_coarse_history.h5')
+c = f['/history'].attrs['columns'].decode().split(',')
+h = f['/history'][1:]
+its, orders = h[:, c.index('subiterations')], h[:, c.index('residual_drop_orders')]
+print('sub-iterations', list(its), 'orders', list(orders))
+sys.exit(0 if len(its) == 3 and its.max() <= 10 and orders.min() >= 3.0 else 1)"
 echo "cli: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -223,6 +223,66 @@ TEST(FlowSolver, LimiterFreezesOnFactorsItComputed) {
     EXPECT_LT(smallest, 0.9) << "the frozen factors are the limiter's (the shock limits some)";
 }
 
+// A limiter frozen early (1 order) makes the converged state another discrete problem's;
+// refreezing it at each converged state (relaxation 0.5) until no factor moves by 1e-6
+// must lead back to the live limiter's solution (the wedge converges with it live).
+TEST(FlowSolver, RefreezingTheLimiterConvergesToTheLiveLimitersSolution) {
+    DistributedMesh distributed = distribute_mesh(world(), test::mesh("wedge.msh"));
+    GasModel gas;
+    FlowSettings settings = wedge_settings(gas);
+    const Primitive& q = settings.freestream;
+    const double speed = norm(q.velocity);
+    const double scales[5] = {q.density, q.density * speed, q.density * speed, q.density * speed,
+                              q.pressure / (gas.gamma - 1.0) + 0.5 * q.density * speed * speed};
+    auto difference = [&](const std::vector<double>& a, const std::vector<double>& b) {
+        double largest = 0.0;
+        for (Index e = 0; e < 5 * distributed.mesh.owned_cell_count; ++e)
+            largest = std::max(largest, std::abs(a[e] - b[e]) / scales[e % 5]);
+        return world().max(largest);
+    };
+    const double stop = 1e-10;
+    auto converge = [&](FlowSolver& solver, int& iterations) {
+        for (int k = 0; k < 5000; ++k, ++iterations)
+            if (solver.iterate(std::min(50.0, 2.0 + 0.5 * iterations), stop).converged) return true;
+        return false;
+    };
+    int live_iterations = 0;
+    FlowSolver live(world(), distributed, settings);
+    ASSERT_TRUE(converge(live, live_iterations));
+    ASSERT_FALSE(live.limiter_frozen());
+
+    settings.freeze_limiter_after_orders = 1.0;
+    FlowSolver frozen(world(), distributed, settings);
+    int iterations = 0;
+    ASSERT_TRUE(converge(frozen, iterations));
+    ASSERT_TRUE(frozen.limiter_frozen());
+    const double once = difference(frozen.state(), live.state());
+    int checks = 1;
+    double change = frozen.refreeze_limiter(0.5, 1e-6);
+    const double first_change = change;
+    for (; change >= 1e-6 && checks < 60; ++checks) {
+        ASSERT_TRUE(converge(frozen, iterations));
+        change = frozen.refreeze_limiter(0.5, 1e-6);
+    }
+    const double refrozen = difference(frozen.state(), live.state());
+    if (world().is_root())
+        std::printf("[ info ] wedge: live limiter %d iterations; frozen at 1 order: states %.2e "
+                    "from the live solution, limiter change %.2e; after %d limiter checks "
+                    "(%d iterations in all): %.2e (last change %.1e)\n",
+                    live_iterations, once, first_change, checks, iterations, refrozen, change);
+    EXPECT_GT(once, 1e-4)
+        << "freezing at 1 order must change the problem for this test to show anything";
+    EXPECT_LT(change, 1e-6);
+    // The states follow the limiter by about once / first_change = 0.04 per unit change: a
+    // last change below 1e-6 leaves them within about 4e-8 of the live solution.
+    EXPECT_LT(refrozen, 1e-6);
+    // So the partition no longer matters (frozen once, 1 and 2 ranks were 6.3e-3 and
+    // 6.8e-3 from the live solution).
+    const auto global = gather_global(distributed, frozen.state(), 5);
+    const auto serial = compare_with_serial("wedge_refrozen", global);
+    if (!serial.empty()) EXPECT_LT(max_relative_difference(global, serial), 1e-6);
+}
+
 TEST(FlowSolver, WangsVenkatakrishnanLimiterConvergesTheWedgeToTheObliqueShock) {
     // epsilon = 0.05 (range of each variable over the domain): live (never frozen), the
     // residual falls 10 orders and the ramp's post-shock plateau is the exact one to 1 %;

@@ -63,6 +63,36 @@ TEST(DistributedMesh, EveryCellIsOwnedOnceAndVolumesAddUp) {
     }
 }
 
+// The owned cells are in reverse Cuthill-McKee order from the most upstream cell (least x
+// of the mean of its nodes): the last owned cell is that cell, and along the order the
+// cells move upstream on the whole, which the block ILU of a supersonic flow needs.
+TEST(DistributedMesh, TheCellOrderRunsAgainstTheStreamwiseAxis) {
+    const DistributedMesh distributed = distribute_mesh(world(), test::mesh(mesh_name));
+    const Mesh& mesh = distributed.mesh;
+    const Index owned = mesh.owned_cell_count;
+    ASSERT_GT(owned, 100);
+    std::vector<double> x(owned, 0.0);
+    for (Index c = 0; c < owned; ++c) {
+        const auto nodes = mesh.nodes_of_cell(c);
+        for (Index n : nodes)
+            x[c] += mesh.nodes[n].x;
+        x[c] /= double(nodes.size());
+    }
+    EXPECT_EQ(x[owned - 1], *std::min_element(x.begin(), x.end()));
+    // The first tenth of the order lies downstream of the last tenth (on the whole: a part
+    // cut obliquely by METIS spreads its first levels along the cut).
+    const Index tenth = owned / 10;
+    double first = 0.0, last = 0.0;
+    for (Index c = 0; c < tenth; ++c)
+        first += x[c], last += x[owned - 1 - c];
+    const auto [least, most] = std::minmax_element(x.begin(), x.end());
+    first /= double(tenth), last /= double(tenth);
+    std::printf("[ info ] rank %d: x from %.3f to %.3f m; mean x of the first tenth of the "
+                "order %.3f m, of the last %.3f m\n",
+                world().rank(), *least, *most, first, last);
+    EXPECT_GT(first, last);
+}
+
 TEST(DistributedMesh, HaloExchangeDeliversTheOwnersValues) {
     const DistributedMesh distributed = distribute_mesh(world(), test::mesh(mesh_name));
     const Mesh& mesh = distributed.mesh;

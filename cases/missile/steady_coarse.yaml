@@ -14,6 +14,11 @@ numerics:
   order: 2
   first_order_iterations: 200   # a robust start behind the blunt base
   freeze_limiter_after_orders: 2.5   # the limiter chatters below that; frozen, it converges
+  # and once converged, the limiter is refrozen at the solution (halfway to its new factors)
+  # until no factor moves by 0.01: the answer is then the live limiter's, whatever the
+  # partition or the moment of the freeze (frozen once: CX 5e-5 off, 1e-5 between 1 and 2
+  # ranks; refrozen: CX within about 1e-6)
+  limiter_refreeze_tolerance: 0.01
   limiter: venkatakrishnan
   venkatakrishnan_k: 5.0
   # LU-SGS through the start and while the limiter settles, Newton-Krylov once it is

@@ -73,6 +73,7 @@ class FlowRun {
     Coefficients record(long long iteration, const ResidualReport& residual);
     void report_fallbacks() const;
     int run_steady();
+    bool refreeze_limiter(long long iteration);
     int stop_early(const std::string& reason, long long completed);
     FileWriteReport write_checkpoint_now(long long step) {
         return write_checkpoint(world_, mesh_, checkpoint_path_, checkpoint_fields(solver_),
@@ -84,6 +85,7 @@ class FlowRun {
     const FlowCase case_;
     const FlowRunPaths& paths_;
     FlowSolver solver_;
+    int refreezes_ = 0;
     CflControl cfl_;
     double last_cfl_ = 0.0; // the CFL number of the last iteration
     const RunLog log;
@@ -148,6 +150,23 @@ Coefficients FlowRun::record(long long iteration, const ResidualReport& residual
     return c;
 }
 
+// The frozen problem has converged: refreeze the limiter at its solution unless no factor
+// would move by the tolerance (then the run has converged). True if the limiter changed
+// (and the run goes on).
+bool FlowRun::refreeze_limiter(long long iteration) {
+    const FlowSettings& flow = case_.flow;
+    if (!(flow.limiter_refreeze_tolerance > 0.0) || !solver_.limiter_frozen()) return false;
+    const double change =
+        solver_.refreeze_limiter(flow.limiter_refreeze_relaxation, flow.limiter_refreeze_tolerance);
+    const bool refrozen = change >= flow.limiter_refreeze_tolerance;
+    ++refreezes_;
+    log("[%8.2f s] iter %6lld  the frozen problem converged (limiter check %d): the limiter of "
+        "its state moves a factor by %.3e (tolerance %.3g): %s\n",
+        elapsed(), iteration, refreezes_, change, flow.limiter_refreeze_tolerance,
+        refrozen ? "refrozen, converging again" : "the limiter is converged too");
+    return refrozen;
+}
+
 void FlowRun::report_fallbacks() const {
     if (solver_.krylov_fallbacks() > 0)
         log("[%8.2f s] note: %lld Newton-Krylov iterations gave a non-finite step and fell "
@@ -200,7 +219,7 @@ int FlowRun::run_steady() {
             throw CollectiveError(std::string(error.what()) + "; the last good state is in " +
                                   checkpoint_path_);
         }
-        const bool done = residual.relative < target; // then the state was left as it is
+        bool done = residual.relative < target; // then the state was left as it is
         completed = done ? iteration : iteration + 1;
         const Coefficients c = record(iteration, residual);
         if (iteration % paths_.progress_every == 0 || done) {
@@ -219,6 +238,7 @@ int FlowRun::run_steady() {
         if (paths_.checkpoint_every > 0 && iteration > 0 &&
             iteration % paths_.checkpoint_every == 0)
             write_checkpoint_now(iteration + 1);
+        if (done && refreeze_limiter(iteration)) done = false, completed = iteration + 1;
         if (done) break;
         if (iteration + 1 < last_iteration)
             if (const std::string reason = stop.should_stop(); !reason.empty())

@@ -4,6 +4,9 @@
 // Body frame (structure and missile case): x along the axis from nose to base,
 // z up (the "longitudinal" bending direction of the paper), y to the side (the
 // "lateral" direction). Angular velocity omega is given in the body frame, rad/s.
+// Flow frame: at zero angle of attack and sideslip the free stream flows along +x (the
+// angle of attack turns it toward +z, the sideslip toward +y); the meshes' x axis is thus
+// streamwise, which the cells' locality order uses (partition/distributed_mesh.cpp).
 #pragma once
 
 namespace spinflex::constants {

@@ -153,7 +153,8 @@ FlowCase read_flow_case(const ConfigSection& root) {
                              "freeze_limiter_after_orders", "lusgs_relaxation",
                              "first_order_iterations", "pseudo_time_solver", "krylov_iterations",
                              "krylov_tolerance", "limiter_subiterations", "preconditioner_sweeps",
-                             "preconditioner", "max_mach", "subiteration_start"});
+                             "preconditioner", "max_mach", "subiteration_start",
+                             "limiter_refreeze_tolerance", "limiter_refreeze_relaxation"});
         flow.flux = numerics.text("flux", flow.flux);
         try {
             numerical_flux(flow.flux);
@@ -168,6 +169,18 @@ FlowCase read_flow_case(const ConfigSection& root) {
             flow.limiter == Limiter::venkatakrishnan_wang ? 0.05 : flow.venkatakrishnan_k);
         positive(numerics, "venkatakrishnan_k", flow.venkatakrishnan_k, "dimensionless");
         flow.freeze_limiter_after_orders = numerics.number("freeze_limiter_after_orders", 0.0);
+        flow.limiter_refreeze_tolerance = numerics.number("limiter_refreeze_tolerance", 0.0);
+        flow.limiter_refreeze_relaxation =
+            numerics.number("limiter_refreeze_relaxation", flow.limiter_refreeze_relaxation);
+        if (numerics.has("limiter_refreeze_tolerance") && !(flow.limiter_refreeze_tolerance > 0.0))
+            numerics.fail("limiter_refreeze_tolerance", "must be positive");
+        if (flow.limiter_refreeze_tolerance > 0.0 && !(flow.freeze_limiter_after_orders > 0.0))
+            numerics.fail("limiter_refreeze_tolerance",
+                          "refreezes a frozen limiter: it needs freeze_limiter_after_orders");
+        if (numerics.has("limiter_refreeze_relaxation") && !(flow.limiter_refreeze_tolerance > 0.0))
+            numerics.fail("limiter_refreeze_relaxation", "needs limiter_refreeze_tolerance");
+        if (!(flow.limiter_refreeze_relaxation > 0.0 && flow.limiter_refreeze_relaxation <= 1.0))
+            numerics.fail("limiter_refreeze_relaxation", "must be in (0, 1]");
         flow.lusgs_relaxation = numerics.number("lusgs_relaxation", 1.0);
         flow.first_order_iterations = numerics.count("first_order_iterations", 0, 0);
         if (flow.lusgs_relaxation < 1.0) numerics.fail("lusgs_relaxation", "must be at least 1");
@@ -235,6 +248,9 @@ FlowCase read_flow_case(const ConfigSection& root) {
     read_steady_cfl(time, t);
     if (t.unsteady && time.has("cfl_adaptation"))
         time.fail("cfl_adaptation", "is for steady runs (the sub-iterations run at cfl)");
+    if (t.unsteady && flow.limiter_refreeze_tolerance > 0.0)
+        time.fail("mode", "numerics.limiter_refreeze_tolerance is for steady runs (the "
+                          "sub-iterations keep their step's limiter: limiter_subiterations)");
     if (t.unsteady && flow.pseudo_time_solver == PseudoTimeSolver::lu_sgs_then_newton_krylov)
         time.fail("mode", "numerics.pseudo_time_solver lu_sgs_then_newton_krylov is for steady "
                           "runs (use lu_sgs or newton_krylov)");

@@ -605,6 +605,26 @@ void FlowSolver::set_limiter(std::vector<double> factors, bool frozen) {
     surface_current_ = false;
 }
 
+double FlowSolver::refreeze_limiter(double relaxation, double keep_below) {
+    if (!limiter_frozen_) throw Error("refreeze_limiter needs a frozen limiter");
+    const std::vector<double> frozen = frozen_limiter_;
+    limiter_frozen_ = false;
+    spatial_residual(true); // writes the current state's factors into frozen_limiter_
+    limiter_frozen_ = true;
+    surface_current_ = false;
+    double change = 0.0;
+    for (std::size_t k = 0; k < frozen.size(); ++k)
+        change = std::max(change, std::abs(frozen_limiter_[k] - frozen[k]));
+    change = communicator_.max(change);
+    if (change < keep_below) {
+        frozen_limiter_ = frozen;
+        return change;
+    }
+    for (std::size_t k = 0; k < frozen.size(); ++k)
+        frozen_limiter_[k] = frozen[k] + relaxation * (frozen_limiter_[k] - frozen[k]);
+    return change;
+}
+
 void FlowSolver::restore_time_levels(double dt, long long step,
                                      const std::vector<Vec3>& previous_positions) {
     Mesh& mesh = distributed_.mesh;

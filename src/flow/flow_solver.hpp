@@ -56,6 +56,14 @@ struct FlowSettings {
     // second-order (limited) residual (<= 0: never): the factors frozen are always ones the
     // limiter computed, whatever the first-order phase reached.
     double freeze_limiter_after_orders = 0.0;
+    // Steady: once the frozen problem has converged, recompute the limiter from its
+    // solution and move the frozen factors that fraction of the way to it (relaxation),
+    // converge again, and so on until no factor would change by more than the tolerance
+    // (<= 0: freeze once). The frozen factors then are the limiter of the converged state,
+    // so the answer no longer depends on when (and on which partition's iterates) the
+    // limiter froze. Relaxation 0.5 damps the two-state flip of chattering cells.
+    double limiter_refreeze_tolerance = 0.0;
+    double limiter_refreeze_relaxation = 0.5;
     // Unsteady: the limiter is evaluated in the first this many sub-iterations of each
     // physical step, then kept for the rest of the step (<= 0: re-evaluated in every one).
     // With 1, the step's discrete equations depend on U^n only, so every pseudo-time
@@ -188,6 +196,14 @@ class FlowSolver {
     // 5 limiter factors per owned cell (empty before the first limited residual).
     const std::vector<double>& limiter_factors() const { return frozen_limiter_; }
     void set_limiter(std::vector<double> factors, bool frozen);
+    // The limiter of the current state against the frozen factors (collective; needs a
+    // frozen limiter): returns the largest change of any factor and, if it is at least
+    // `keep_below`, moves the frozen factors `relaxation` of the way to the new ones
+    // (else leaves them as they are: the converged state's problem).
+    double refreeze_limiter(double relaxation, double keep_below);
+    // Recomputes the frozen limiter factors from the current state and keeps them frozen;
+    // returns the largest change of any factor (collective).
+    double refreeze_limiter();
     // Unsteady restart after `step` (>= 1) physical steps of dt: the mesh nodes are at
     // t_n, state() holds U^n and previous_state() U^(n-1); `previous_positions` are the
     // node positions at t_(n-1). Rebuilds V^n, V^(n-1) and the swept volumes of the last
