@@ -1,0 +1,59 @@
+# The paper's decaying response (Li & Ye 2019, Fig 3: V_f = 0.330) on the medium mesh:
+# cases/agard445/flutter_medium.yaml (353 775 cells, scripts/mesh.sh agard445 medium) at
+# V_f = 0.330, dt = T_4/40, 640 steps (about 90 min on 2 ranks; with --max-wall-time it
+# stops with a checkpoint and continues with --restart OUTPUT/CASE_checkpoint.h5).
+# Identify with `spinflex damping HISTORY --from 0.043696` as the search does.
+#   run cases/agard445/steady_medium.yaml first (the steady flow, rescaled to V_f)
+case: agard445_medium_vf0.33000
+mesh:
+  file: mesh/agard445_medium.msh
+restart:
+  file: ../../results/agard445_steady_medium/agard445_steady_medium_checkpoint.h5
+flutter:
+  mach: 0.901
+  speed_index: 0.330
+  mass_ratio: 143.92
+  wing_mass: 1.866668         # kg: rho mu V_cone, the experiment's rho = 0.0995 kg/m^3 at mu = 143.92
+  root_chord: 0.5587          # m; the root semichord b_s = 0.27935 m
+  tip_chord: 0.3682           # m
+  semispan: 0.762             # m
+  torsion_frequency: 239.3    # rad/s, omega_alpha: the README's value, which reproduces the
+                              # published speed indices (the torsion mode's 38.165 Hz is
+                              # 239.80 rad/s: 0.2 % more in V_f); used for omega_f/omega_alpha too
+numerics:
+  flux: roe
+  order: 2
+  limiter: venkatakrishnan
+  pseudo_time_solver: newton_krylov
+  krylov_iterations: 10
+  krylov_tolerance: 0.03
+  preconditioner: block_ilu
+boundaries:
+  wall: slip_wall
+  symmetry: symmetry
+  farfield: farfield
+time:
+  mode: unsteady
+  time_step: 2.7310e-4        # s, T_4 / 40
+  steps: 640                  # 0.175 s: 2.8 periods of the flutter mode (about 16 Hz)
+  cfl: 1000
+  max_subiterations: 20
+  subiteration_drop_orders: 3
+structure:
+  file: structure.yaml
+aeroelastic:
+  initial_velocity: [0.05, 0, 0, 0]
+  mesh_motion:
+    support_radius: 0.8       # m: the wing's extent
+    static_markers: [farfield]
+    sliding_markers: [symmetry]   # the root plane: nodes slide in it
+forces:
+  marker: wall
+  reference_point: [0.0, 0.0, 0.0]
+  reference_area: 0.353149
+  reference_length: 0.5587
+output:
+  directory: ../../results/agard445_medium_responses
+  progress_every: 20
+  checkpoint_every: 100
+  fields_every: 40
