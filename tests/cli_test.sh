@@ -437,7 +437,10 @@ err = max(np.abs(cl - col('cl')).max(), np.abs(cd - col('cd')).max()) / np.abs(c
 sys.exit(0 if err < 1e-12 and np.abs(col('cl')).max() > 0 else 1)"
 # (dt 1e-4 s: at 2e-4 s, from this limited steady flow, Newton-Krylov at CFL 1000 lost
 # step 3 on 2 ranks - the residual rose 15-fold in one sub-iteration and never recovered,
-# also at CFL 100 or 60 Krylov iterations - while 1 rank converged it in 6; open in issue 13)
+# also at CFL 100 or 60 Krylov iterations - while 1 rank converged it in 6. With the cells
+# in upstream-first order and eta_1(0) = 1 both rank counts still lose steps 2-6 there:
+# the tiny mesh's violent start is beyond the sub-iterations; the coarse mesh's is not,
+# see the 1-rank spinning start below.)
 coupled_case() { # name steps [restart file]
   cat > "$work/$1.yaml" <<YAML
 case: $1
