@@ -23,7 +23,8 @@ numerics:
   venkatakrishnan_k: 5.0
   # LU-SGS through the start and while the limiter settles, Newton-Krylov once it is
   # frozen: the same converged flow as LU-SGS alone (CX to 2e-6) in 460 iterations
-  # instead of 699, 12.5-17 s instead of 19.5-20 s on 2 ranks (scripts/bench-steady.sh).
+  # instead of 699, 12.5-17 s instead of 19.5-20 s on 2 ranks (scripts/bench-steady.sh;
+  # frozen once); with the refreeze 488 iterations (9 checks), about a quarter more time.
   pseudo_time_solver: lu_sgs_then_newton_krylov
   krylov_iterations: 10
   krylov_tolerance: 0.05
