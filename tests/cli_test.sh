@@ -148,6 +148,17 @@ check "the same to iteration 66 (Newton since about 61)" "${mpirun[@]}" -np 2 "$
 hybrid_case wedge_hybrid_second 300 "$work/flow/wedge_hybrid_first_checkpoint.h5"
 check "and restarted there" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_hybrid_second.yaml"
 check "the adaptive-CFL restart continues bit for bit" h5diff "$work/flow/wedge_hybrid_checkpoint.h5" "$work/flow/wedge_hybrid_second_checkpoint.h5" /fields/state /fields/state
+refreeze_case() { # name iterations: the hybrid wedge with the limiter refrozen to 1e-3
+  hybrid_case "$1" "$2"
+  sed -i -e 's/freeze_limiter_after_orders: 2, /freeze_limiter_after_orders: 2, limiter_refreeze_tolerance: 1.0e-3, /' "$work/$1.yaml"
+}
+refreeze_case wedge_refreeze 400
+check "wedge, the limiter refrozen at each converged state" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_refreeze.yaml" --require-convergence
+check_output "until it is converged too" "$work/out.txt" "the limiter is converged too"
+first_check=$(sed -n 's/.*iter *\([0-9]*\)  the frozen problem converged (limiter check 1).*/\1/p' "$work/out.txt")
+refreeze_case wedge_refreeze_cut $((${first_check:-0} + 1))
+check "a refreeze in the last allowed iteration is not a convergence" expect_exit 3 "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_refreeze_cut.yaml" --require-convergence
+check_output "and says so" "$work/out.txt" "note: time.max_iterations [0-9]* came with the limiter just refrozen, its new problem not yet converged"
 hybrid_case bad_hybrid 10
 sed -i -e 's/freeze_limiter_after_orders: 2, //' "$work/bad_hybrid.yaml"
 check "LU-SGS then Newton-Krylov without a limiter freeze is refused" expect_exit 1 "$spinflex" run "$work/bad_hybrid.yaml"

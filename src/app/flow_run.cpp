@@ -198,6 +198,7 @@ int FlowRun::run_steady() {
     long long completed = first, last_logged = first - 1;
     auto last = Clock::now();
     std::vector<double> last_good;
+    bool refrozen = false; // the limiter moved after the last converged iteration
     for (long long iteration = first; iteration < last_iteration; ++iteration) {
         last_good = std::as_const(solver_).state();
         try {
@@ -220,6 +221,7 @@ int FlowRun::run_steady() {
                                   checkpoint_path_);
         }
         bool done = residual.relative < target; // then the state was left as it is
+        refrozen = false;
         completed = done ? iteration : iteration + 1;
         const Coefficients c = record(iteration, residual);
         if (iteration % paths_.progress_every == 0 || done) {
@@ -238,7 +240,8 @@ int FlowRun::run_steady() {
         if (paths_.checkpoint_every > 0 && iteration > 0 &&
             iteration % paths_.checkpoint_every == 0)
             write_checkpoint_now(iteration + 1);
-        if (done && refreeze_limiter(iteration)) done = false, completed = iteration + 1;
+        if (done && refreeze_limiter(iteration))
+            done = false, refrozen = true, completed = iteration + 1;
         if (done) break;
         if (iteration + 1 < last_iteration)
             if (const std::string reason = stop.should_stop(); !reason.empty())
@@ -252,7 +255,8 @@ int FlowRun::run_steady() {
     const ForceSettings& forces = case_.forces;
     const double x_cp =
         forces.reference_point_m.x - c.cmy * forces.reference_length_m / (c.cz != 0.0 ? c.cz : 1.0);
-    const bool converged = residual.relative < target;
+    // A refreeze in the last allowed iteration leaves a problem not yet converged again.
+    const bool converged = residual.relative < target && !refrozen;
     const WindCoefficients w = wind_axes(c, case_.flow.freestream.velocity);
     log("[%8.2f s] %s after %lld iterations: residual fell %.2f orders; CX %+.6f CY %+.6f CZ "
         "%+.6f, Cm_y %+.6f, centre of pressure x = %.4f m; wind axes CL %+.6f CD %+.6f\n",
@@ -260,11 +264,19 @@ int FlowRun::run_steady() {
         -std::log10(residual.relative), c.cx, c.cy, c.cz, c.cmy, x_cp, w.cl, w.cd);
     log("[%8.2f s] wrote %s, %s and the history\n", elapsed(), describe(solution).c_str(),
         describe(checkpoint).c_str());
-    if (!converged)
-        log("[%8.2f s] note: time.max_iterations %lld came before the %.1f orders of "
-            "time.residual_drop_orders (the result is written; raise max_iterations and continue "
-            "with --restart %s)\n",
-            elapsed(), last_iteration, time.residual_drop_orders, checkpoint_path_.c_str());
+    if (!converged) {
+        char reached[160];
+        if (refrozen)
+            std::snprintf(reached, sizeof reached,
+                          "with the limiter just refrozen, its new problem not yet converged");
+        else
+            std::snprintf(reached, sizeof reached,
+                          "before the %.1f orders of time.residual_drop_orders",
+                          time.residual_drop_orders);
+        log("[%8.2f s] note: time.max_iterations %lld came %s (the result is written; raise "
+            "max_iterations and continue with --restart %s)\n",
+            elapsed(), last_iteration, reached, checkpoint_path_.c_str());
+    }
     report_fallbacks();
     return converged || !paths_.require_convergence ? 0 : 3; // 3: asked for and not reached
 }
