@@ -82,6 +82,32 @@ double max_relative_difference(const std::vector<double>& a, const std::vector<d
     return worst / scale;
 }
 
+// On 2 ranks: the state gathered in global order equals the 1-rank run's (written by it
+// under `name`) to `tolerance` of its largest value.
+void expect_same_as_serial(const std::string& name, const DistributedMesh& distributed,
+                           const std::vector<double>& state, double tolerance) {
+    const auto global = gather_global(distributed, state, 5);
+    const auto serial = compare_with_serial(name, global);
+    if (!serial.empty()) {
+        EXPECT_LT(max_relative_difference(global, serial), tolerance) << name;
+    }
+}
+
+// The largest difference of two states of the owned cells, per variable over the free
+// stream's density, momentum rho |V| and total energy (all ranks).
+double largest_scaled_difference(const DistributedMesh& distributed, const FlowSettings& settings,
+                                 const std::vector<double>& a, const std::vector<double>& b) {
+    const Primitive& q = settings.freestream;
+    const double speed = norm(q.velocity);
+    const double energy = q.pressure / (settings.gas.gamma - 1.0) + 0.5 * q.density * speed * speed;
+    const double scales[5] = {q.density, q.density * speed, q.density * speed, q.density * speed,
+                              energy};
+    double largest = 0.0;
+    for (Index e = 0; e < 5 * distributed.mesh.owned_cell_count; ++e)
+        largest = std::max(largest, std::abs(a[e] - b[e]) / scales[e % 5]);
+    return world().max(largest);
+}
+
 // The Sod tube of `cells` cells along x (1 m long, 0.02 m square section).
 DistributedMesh sod_tube(int cells) {
     const std::string path = output_dir() + "/tube_" + std::to_string(cells) + ".su2";
@@ -230,15 +256,8 @@ TEST(FlowSolver, RefreezingTheLimiterConvergesToTheLiveLimitersSolution) {
     DistributedMesh distributed = distribute_mesh(world(), test::mesh("wedge.msh"));
     GasModel gas;
     FlowSettings settings = wedge_settings(gas);
-    const Primitive& q = settings.freestream;
-    const double speed = norm(q.velocity);
-    const double scales[5] = {q.density, q.density * speed, q.density * speed, q.density * speed,
-                              q.pressure / (gas.gamma - 1.0) + 0.5 * q.density * speed * speed};
     auto difference = [&](const std::vector<double>& a, const std::vector<double>& b) {
-        double largest = 0.0;
-        for (Index e = 0; e < 5 * distributed.mesh.owned_cell_count; ++e)
-            largest = std::max(largest, std::abs(a[e] - b[e]) / scales[e % 5]);
-        return world().max(largest);
+        return largest_scaled_difference(distributed, settings, a, b);
     };
     const double stop = 1e-10;
     auto converge = [&](FlowSolver& solver, int& iterations) {
@@ -278,9 +297,7 @@ TEST(FlowSolver, RefreezingTheLimiterConvergesToTheLiveLimitersSolution) {
     EXPECT_LT(refrozen, 1e-6);
     // So the partition no longer matters (frozen once, 1 and 2 ranks were 6.3e-3 and
     // 6.8e-3 from the live solution).
-    const auto global = gather_global(distributed, frozen.state(), 5);
-    const auto serial = compare_with_serial("wedge_refrozen", global);
-    if (!serial.empty()) EXPECT_LT(max_relative_difference(global, serial), 1e-6);
+    expect_same_as_serial("wedge_refrozen", distributed, frozen.state(), 1e-6);
 }
 
 TEST(FlowSolver, WangsVenkatakrishnanLimiterConvergesTheWedgeToTheObliqueShock) {
@@ -306,9 +323,7 @@ TEST(FlowSolver, WangsVenkatakrishnanLimiterConvergesTheWedgeToTheObliqueShock) 
     EXPECT_LT(report.relative, 1e-10);
     EXPECT_FALSE(solver.limiter_frozen());
     EXPECT_NEAR(ratio, 1.8639, 0.01 * 1.8639);
-    const auto global = gather_global(distributed, solver.state(), 5);
-    const auto serial = compare_with_serial("wedge_wang", global);
-    if (!serial.empty()) EXPECT_LT(max_relative_difference(global, serial), 1e-8);
+    expect_same_as_serial("wedge_wang", distributed, solver.state(), 1e-8);
 }
 
 TEST(FlowSolver, SupersonicWedgeMatchesTheExactObliqueShock) {
@@ -356,11 +371,7 @@ TEST(FlowSolver, SupersonicWedgeMatchesTheExactObliqueShock) {
         std::printf("[ info ] wedge: shock angle %.2f deg (exact 31.85)\n", angle);
     EXPECT_NEAR(angle, 31.85, 1.0);
     // The converged state on 2 ranks equals the 1-rank one to the convergence level.
-    const auto global = gather_global(distributed, solver.state(), 5);
-    const auto serial = compare_with_serial("wedge", global);
-    if (!serial.empty()) {
-        EXPECT_LT(max_relative_difference(global, serial), 1e-8);
-    }
+    expect_same_as_serial("wedge", distributed, solver.state(), 1e-8);
 }
 
 TEST(FlowSolver, ExplicitStepsAreTheSameOnOneAndTwoRanks) {
@@ -617,16 +628,8 @@ TEST(FlowSolver, LuSgsThenNewtonKrylovConvergesTheProblemLuSgsFreezesInFewerIter
     const Run hybrid = run(PseudoTimeSolver::lu_sgs_then_newton_krylov, true);
     ASSERT_LT(lu_sgs.iterations, 3000);
     ASSERT_LT(hybrid.iterations, 3000);
-    // Per variable, over the free stream's density, momentum and energy (owned cells).
-    const Primitive& q = settings.freestream;
-    const double speed = norm(q.velocity);
-    const double scales[5] = {q.density, q.density * speed, q.density * speed, q.density * speed,
-                              q.pressure / (gas.gamma - 1.0) + 0.5 * q.density * speed * speed};
-    double difference = 0.0;
-    for (Index e = 0; e < 5 * distributed.mesh.owned_cell_count; ++e)
-        difference =
-            std::max(difference, std::abs(lu_sgs.state[e] - hybrid.state[e]) / scales[e % 5]);
-    difference = world().max(difference);
+    const double difference =
+        largest_scaled_difference(distributed, settings, lu_sgs.state, hybrid.state);
     if (world().is_root())
         std::printf("[ info ] wedge to 10 orders: LU-SGS %d iterations (%d after the freeze), "
                     "LU-SGS then Newton-Krylov %d (%d); states differ by %.2e\n",

@@ -201,9 +201,6 @@ class FlowSolver {
     // `keep_below`, moves the frozen factors `relaxation` of the way to the new ones
     // (else leaves them as they are: the converged state's problem).
     double refreeze_limiter(double relaxation, double keep_below);
-    // Recomputes the frozen limiter factors from the current state and keeps them frozen;
-    // returns the largest change of any factor (collective).
-    double refreeze_limiter();
     // Unsteady restart after `step` (>= 1) physical steps of dt: the mesh nodes are at
     // t_n, state() holds U^n and previous_state() U^(n-1); `previous_positions` are the
     // node positions at t_(n-1). Rebuilds V^n, V^(n-1) and the swept volumes of the last
