@@ -52,7 +52,7 @@ add_custom_target(spinflex_version_source
   BYPRODUCTS ${SPINFLEX_VERSION_SOURCE}
   COMMENT "spinflex version")
 
-add_library(spinflex_core STATIC src/core/error.cpp src/core/stop_signal.cpp src/core/yaml_config.cpp ${SPINFLEX_VERSION_SOURCE})
+add_library(spinflex_core STATIC src/core/error.cpp src/core/process_memory.cpp src/core/stop_signal.cpp src/core/yaml_config.cpp ${SPINFLEX_VERSION_SOURCE})
 add_dependencies(spinflex_core spinflex_version_source)
 target_include_directories(spinflex_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(spinflex_core PUBLIC yaml-cpp)
@@ -111,7 +111,10 @@ add_executable(spinflex src/app/main.cpp src/app/command_info.cpp src/app/comman
   src/app/unsteady_run.cpp src/app/history_identification.cpp src/app/command_damping.cpp
   src/app/command_flutter.cpp src/app/stop_check.cpp)
 target_include_directories(spinflex PRIVATE ${CLI11_INCLUDE_DIR})
-target_link_libraries(spinflex PRIVATE spinflex_coupling spinflex_analysis)
+# Large arrays on transparent huge pages: a replacement of operator new, linked as objects
+# into the executables (src/core/huge_page_allocation.cpp says why).
+add_library(spinflex_huge_pages OBJECT src/core/huge_page_allocation.cpp)
+target_link_libraries(spinflex PRIVATE spinflex_coupling spinflex_analysis spinflex_huge_pages)
 
 # --- tests
 enable_testing()

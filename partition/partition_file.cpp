@@ -4,6 +4,7 @@
 #include "io/hdf5_file.hpp"
 #include "partition/file_digest.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
@@ -99,9 +100,15 @@ PartData read_partition(const std::string& path, int part) {
     return d;
 }
 
-DistributedMesh read_partition_file(const Communicator& communicator, const std::string& path) {
+DistributedMesh read_partition_file(const Communicator& communicator, const std::string& path,
+                                    DistributionTimes* times) {
+    using Clock = std::chrono::steady_clock;
+    auto seconds_since = [](Clock::time_point start) {
+        return std::chrono::duration<double>(Clock::now() - start).count();
+    };
     std::string failure;
     PartData part;
+    auto start = Clock::now();
     try {
         const int parts = partition_file_part_count(path);
         if (parts != communicator.size())
@@ -120,7 +127,13 @@ DistributedMesh read_partition_file(const Communicator& communicator, const std:
         throw CollectiveError(all.empty() ? "reading the partition file failed"
                                           : std::string(all.begin(), all.end()));
     }
-    return make_distributed_mesh(communicator, part, path);
+    DistributionTimes spent;
+    spent.read = communicator.max(seconds_since(start));
+    start = Clock::now();
+    DistributedMesh result = make_distributed_mesh(communicator, part, path);
+    spent.build = communicator.max(seconds_since(start));
+    if (times) *times = spent;
+    return result;
 }
 
 } // namespace spinflex

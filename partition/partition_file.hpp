@@ -18,6 +18,8 @@ int partition_file_part_count(const std::string& path);
 std::string partition_file_source_digest(const std::string& path);
 
 // Collective: rank r reads part r; the file must have as many parts as ranks.
-DistributedMesh read_partition_file(const Communicator& communicator, const std::string& path);
+// times (when given): read (this rank's part, the slowest rank) and build (the local meshes).
+DistributedMesh read_partition_file(const Communicator& communicator, const std::string& path,
+                                    DistributionTimes* times = nullptr);
 
 } // namespace spinflex

@@ -119,6 +119,7 @@ check "wedge flow on 2 ranks" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_
 check_output "prints residuals and forces" "$work/out.txt" "iter .* res .* orders.* CX"
 check_output "and where the set-up's time went" "$work/out.txt" "read .*wedge.msh ([0-9]* cells, fingerprint [0-9a-f]*), partitioned: .* (read [0-9.]* s, METIS [0-9.]* s, split [0-9.]* s, send [0-9.]* s, local meshes [0-9.]* s)"
 check_output "says plainly that it did not converge" "$work/out.txt" "NOT converged after 120 iterations"
+check_output "and reports its peak memory" "$work/out.txt" "peak memory [0-9]* MB on the largest rank ([0-9.]* KB per owned cell), [0-9.]* GB in all"
 check "no abort banner of mpirun" test "$(grep -c 'non-zero' "$work/out.txt" "$work/err.txt" | awk -F: '{s += $2} END {print s}')" -eq 0
 flow_case wedge_first 70
 check "with --require-convergence it exits 3" expect_exit 3 "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_first.yaml" --require-convergence

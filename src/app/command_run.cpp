@@ -119,7 +119,7 @@ int run(const RunOptions& options) {
     DistributionTimes times;
     DistributedMesh distributed = config.partition_file.empty()
                                       ? distribute_mesh(world, config.mesh, &report, &times)
-                                      : read_partition_file(world, config.partition_file);
+                                      : read_partition_file(world, config.partition_file, &times);
     const Mesh& mesh = distributed.mesh;
     if (config.flow) {
         const std::string fingerprint = mesh_fingerprint(world, distributed);
@@ -132,9 +132,11 @@ int run(const RunOptions& options) {
                 fingerprint.c_str(), report.edge_cut, report.load_imbalance, times.read,
                 times.partition, times.split, times.send, times.build);
         else
-            log(world, "[%8.2f s] read partition file %s (%lld cells, fingerprint %s)\n", elapsed(),
-                config.partition_file.c_str(), (long long)distributed.global_cell_count,
-                fingerprint.c_str());
+            log(world,
+                "[%8.2f s] read partition file %s (%lld cells, fingerprint %s; read %.2f s, local "
+                "meshes %.2f s)\n",
+                elapsed(), config.partition_file.c_str(), (long long)distributed.global_cell_count,
+                fingerprint.c_str(), times.read, times.build);
         FlowRunPaths paths{config.name,
                            config.output_directory,
                            config.restart,

@@ -1,6 +1,7 @@
 #include "app/run_outputs.hpp"
 
 #include "core/collective_error.hpp"
+#include "core/process_memory.hpp"
 #include "flow/freestream_similarity.hpp"
 #include "io/field_writer.hpp"
 
@@ -129,6 +130,23 @@ FileWriteReport write_fields(const Communicator& world, const DistributedMesh& m
                            {"pressure", pressure, 1},
                            {"mach", mach, 1}},
                           {{"pressure_coefficient", cp, 1}}, time, &provenance);
+}
+
+std::string peak_memory_summary(const Communicator& world, const Mesh& mesh) {
+    const long long peak = (long long)peak_resident_bytes();
+    const long long largest = world.max(peak);
+    // The owned cells of the rank with the largest peak (the lowest such rank).
+    const long long rank_of_largest =
+        world.max(peak == largest ? -(long long)world.rank() : -(long long)world.size());
+    const long long cells =
+        world.sum(world.rank() == -rank_of_largest ? (long long)mesh.owned_cell_count : 0LL);
+    const double all = double(world.sum(peak));
+    char text[160];
+    std::snprintf(
+        text, sizeof text,
+        "peak memory %.0f MB on the largest rank (%.2f KB per owned cell), %.2f GB in all",
+        double(largest) / 1e6, cells > 0 ? double(largest) / double(cells) / 1e3 : 0.0, all / 1e9);
+    return text;
 }
 
 } // namespace spinflex::app

@@ -19,17 +19,33 @@ Limiter limiter_from_name(const std::string& name) {
                 "' (valid: venkatakrishnan, venkatakrishnan_wang, barth_jespersen, none)");
 }
 
+// The members (about 70 per cell) are written into space reserved once for the most there
+// can be (each node's cells counted at every node of the cell: about 1.4 times the
+// members; untouched, the excess costs address space only). Grown by insertion instead,
+// the copies and page faults of the reallocations were a fifth of the fine missile's
+// solver set-up. A cell's members are found once each by stamping them with the cell, and
+// kept in ascending order.
 GradientStencil node_stencil(const Mesh& mesh) {
-    GradientStencil stencil;
-    std::vector<Index> around;
-    for (Index c = 0; c < mesh.owned_cell_count; ++c) {
-        around.clear();
+    const Index owned = mesh.owned_cell_count;
+    std::size_t most = 0;
+    for (Index c = 0; c < owned; ++c) {
+        most += mesh.faces_of_cell(c).size();
         for (Index node : mesh.nodes_of_cell(c))
-            for (Index k = mesh.node_cell_offsets[node]; k < mesh.node_cell_offsets[node + 1]; ++k)
-                if (mesh.node_cells[k] != c) around.push_back(mesh.node_cells[k]);
-        std::sort(around.begin(), around.end());
-        around.erase(std::unique(around.begin(), around.end()), around.end());
-        stencil.members.insert(stencil.members.end(), around.begin(), around.end());
+            most += std::size_t(mesh.node_cell_offsets[node + 1] - mesh.node_cell_offsets[node]);
+    }
+    GradientStencil stencil;
+    stencil.members.reserve(most);
+    stencil.offsets.reserve(std::size_t(owned) + 1);
+    std::vector<Index> stamp(std::size_t(mesh.cell_count()), -1);
+    for (Index c = 0; c < owned; ++c) {
+        const std::size_t first = stencil.members.size();
+        for (Index node : mesh.nodes_of_cell(c))
+            for (Index k = mesh.node_cell_offsets[node]; k < mesh.node_cell_offsets[node + 1];
+                 ++k) {
+                const Index m = mesh.node_cells[k];
+                if (m != c && stamp[m] != c) stamp[m] = c, stencil.members.push_back(m);
+            }
+        std::sort(stencil.members.begin() + std::ptrdiff_t(first), stencil.members.end());
         for (Index f : mesh.faces_of_cell(c))
             if (mesh.face_neighbour[f] < 0)
                 stencil.members.push_back(-1 - (f - mesh.interior_face_count));

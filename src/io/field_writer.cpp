@@ -34,12 +34,14 @@ FileWriteReport write_solution(const Communicator& communicator, const Distribut
         };
         const Index owned = mesh.owned_cell_count;
         std::vector<std::int64_t> cell_ids(owned);
-        std::vector<std::vector<std::int64_t>> cells(owned);
+        TopologyRecords cells;
+        cells.reserve(std::size_t(owned), std::size_t(owned + mesh.cell_node_offsets[owned]));
         for (Index c = 0; c < owned; ++c) {
             cell_ids[c] = serial_mesh ? c : mesh.cell_global_ids[c];
-            cells[c].push_back(xdmf_code(mesh.cell_types[c]));
+            cells.begin(xdmf_code(mesh.cell_types[c]));
             for (Index n : mesh.nodes_of_cell(c))
-                cells[c].push_back(global_node(n));
+                cells.add(global_node(n));
+            cells.end();
         }
         volume = XdmfGrid{"volume",
                           distributed.global_cell_count,
@@ -55,15 +57,15 @@ FileWriteReport write_solution(const Communicator& communicator, const Distribut
 
         const Index boundary = mesh.boundary_face_count();
         std::vector<std::int64_t> face_ids(boundary);
-        std::vector<std::vector<std::int64_t>> faces(boundary);
+        TopologyRecords faces;
         std::vector<double> markers(boundary);
         for (Index b = 0; b < boundary; ++b) {
             const Index f = mesh.interior_face_count + b;
             face_ids[b] = mesh.boundary_face_global_ids[b];
-            faces[b].push_back(
-                mesh.nodes_of_face(f).size() == 3 ? 4 : 5); // XDMF Triangle, Quadrilateral
+            faces.begin(mesh.nodes_of_face(f).size() == 3 ? 4 : 5); // XDMF Triangle, Quadrilateral
             for (Index n : mesh.nodes_of_face(f))
-                faces[b].push_back(global_node(n));
+                faces.add(global_node(n));
+            faces.end();
             markers[b] = mesh.face_marker[f];
         }
         surface = XdmfGrid{"boundary",

@@ -55,12 +55,12 @@ void SurfaceSeries::write(long long step, double time,
                                                  mesh.nodes.size() * 3),
                          3);
         const bool serial = mesh.cell_global_ids.empty();
-        std::vector<std::vector<std::int64_t>> records;
+        TopologyRecords records;
         for (Index f : faces_) {
-            std::vector<std::int64_t> record{mesh.nodes_of_face(f).size() == 3 ? 4 : 5};
+            records.begin(mesh.nodes_of_face(f).size() == 3 ? 4 : 5); // XDMF Triangle, Quad
             for (Index n : mesh.nodes_of_face(f))
-                record.push_back(serial ? n : mesh.node_global_ids[n]);
-            records.push_back(std::move(record));
+                records.add(serial ? n : mesh.node_global_ids[n]);
+            records.end();
         }
         grid = XdmfGrid{"wall",
                         global_faces_,

@@ -26,25 +26,37 @@ inline std::vector<double> global_offsets(const Communicator& communicator, long
     return offsets;
 }
 
+// Variable-length records ([XDMF code, global node ids...] each) in one flat array: record
+// i is values[offsets[i] .. offsets[i + 1]). (One vector per record cost an allocation per
+// cell: 1.1 M of them for the fine missile's solution file.)
+struct TopologyRecords {
+    std::vector<std::int64_t> offsets{0}, values;
+    void reserve(std::size_t records, std::size_t entries) {
+        offsets.reserve(records + 1), values.reserve(entries);
+    }
+    void begin(std::int64_t code) { values.push_back(code); }
+    void add(std::int64_t node) { values.push_back(node); }
+    void end() { offsets.push_back(std::int64_t(values.size())); }
+    std::size_t size() const { return offsets.size() - 1; }
+    int length(std::size_t i) const { return int(offsets[i + 1] - offsets[i]); }
+};
+
 // Writes one mixed topology: [code, global node ids...] per record at its global place.
 inline long long write_topology(const Communicator& communicator, const Hdf5File& file,
                                 const std::string& name, long long global_count,
-                                std::span<const std::int64_t> ids,
-                                const std::vector<std::vector<std::int64_t>>& records) {
-    std::vector<int> lengths;
-    for (const auto& record : records)
-        lengths.push_back(int(record.size()));
+                                std::span<const std::int64_t> ids, const TopologyRecords& records) {
+    std::vector<int> lengths(records.size());
+    for (std::size_t i = 0; i < records.size(); ++i)
+        lengths[i] = records.length(i);
     const auto offsets = global_offsets(communicator, global_count, ids, lengths);
-    std::vector<std::int64_t> positions, values;
+    std::vector<std::int64_t> positions(records.values.size());
     for (std::size_t i = 0; i < records.size(); ++i) {
         const auto start = std::int64_t(offsets[std::size_t(ids[i])]);
-        for (std::size_t k = 0; k < records[i].size(); ++k) {
-            positions.push_back(start + std::int64_t(k));
-            values.push_back(records[i][k]);
-        }
+        for (int k = 0; k < lengths[i]; ++k)
+            positions[std::size_t(records.offsets[i]) + k] = start + k;
     }
     const auto total = std::size_t(offsets.back());
-    file.write_rows<std::int64_t>(name, total, 1, positions, values);
+    file.write_rows<std::int64_t>(name, total, 1, positions, records.values);
     return static_cast<long long>(total);
 }
 
