@@ -629,11 +629,15 @@ void FlowSolver::restore_time_levels(double dt, long long step,
                                      const std::vector<Vec3>& previous_positions) {
     Mesh& mesh = distributed_.mesh;
     if (!(dt > 0.0) || step < 1) throw Error("flow: restore_time_levels needs dt > 0, step >= 1");
-    Mesh before = mesh;
-    before.nodes = previous_positions;
-    compute_geometry(before);
+    // The volumes at the previous positions from the mesh itself, its nodes put back after:
+    // a copy of the whole mesh instead was the largest allocation of a restart (0.5 KB per
+    // cell).
+    std::vector<Vec3> current = previous_positions;
+    mesh.nodes.swap(current);
     compute_geometry(mesh);
-    volume_n_ = before.cell_volume;
+    volume_n_ = mesh.cell_volume;
+    mesh.nodes.swap(current);
+    compute_geometry(mesh);
     volume_at_positions_ = mesh.cell_volume;
     swept_previous_ = swept_volumes(mesh, previous_positions, mesh.nodes);
     positions_ = mesh.nodes;
