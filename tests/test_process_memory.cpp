@@ -51,6 +51,7 @@ TEST(ProcessMemory, ThePeakFollowsTheMemoryTouched) {
     ASSERT_GT(before, 0u);
     const std::size_t block = std::size_t(64) << 20;
     std::vector<char> memory(block, 1);
+    ASSERT_EQ(memory[block / 2], 1); // (and the block is used: its allocation stays)
     EXPECT_GE(current_resident_bytes(), before + block - (std::size_t(4) << 20));
     EXPECT_GE(peak_resident_bytes(), before + block - (std::size_t(4) << 20));
     EXPECT_GE(peak_resident_bytes(), current_resident_bytes());

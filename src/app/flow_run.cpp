@@ -264,8 +264,7 @@ int FlowRun::run_steady() {
         -std::log10(residual.relative), c.cx, c.cy, c.cz, c.cmy, x_cp, w.cl, w.cd);
     log("[%8.2f s] wrote %s, %s and the history\n", elapsed(), describe(solution).c_str(),
         describe(checkpoint).c_str());
-    const std::string memory = peak_memory_summary(world_, mesh_.mesh);
-    log("[%8.2f s] %s\n", elapsed(), memory.c_str());
+    log_peak_memory(log, world_, mesh_.mesh);
     if (!converged) {
         char reached[160];
         if (refrozen)
@@ -291,8 +290,7 @@ int FlowRun::stop_early(const std::string& reason, long long completed) {
         "(continue with spinflex run CASE --restart %s)\n",
         elapsed(), reason.c_str(), completed, describe(checkpoint).c_str(),
         describe(solution).c_str(), checkpoint_path_.c_str());
-    const std::string memory = peak_memory_summary(world_, mesh_.mesh);
-    log("[%8.2f s] %s\n", elapsed(), memory.c_str());
+    log_peak_memory(log, world_, mesh_.mesh);
     return kStoppedExitCode;
 }
 

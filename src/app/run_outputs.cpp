@@ -132,21 +132,16 @@ FileWriteReport write_fields(const Communicator& world, const DistributedMesh& m
                           {{"pressure_coefficient", cp, 1}}, time, &provenance);
 }
 
-std::string peak_memory_summary(const Communicator& world, const Mesh& mesh) {
+void log_peak_memory(const RunLog& log, const Communicator& world, const Mesh& mesh) {
     const long long peak = (long long)peak_resident_bytes();
     const long long largest = world.max(peak);
-    // The owned cells of the rank with the largest peak (the lowest such rank).
-    const long long rank_of_largest =
-        world.max(peak == largest ? -(long long)world.rank() : -(long long)world.size());
-    const long long cells =
-        world.sum(world.rank() == -rank_of_largest ? (long long)mesh.owned_cell_count : 0LL);
+    // The owned cells of the rank with that peak (of several, the one with the most cells).
+    const long long cells = world.max(peak == largest ? (long long)mesh.owned_cell_count : 0LL);
     const double all = double(world.sum(peak));
-    char text[160];
-    std::snprintf(
-        text, sizeof text,
-        "peak memory %.0f MB on the largest rank (%.2f KB per owned cell), %.2f GB in all",
-        double(largest) / 1e6, cells > 0 ? double(largest) / double(cells) / 1e3 : 0.0, all / 1e9);
-    return text;
+    log("[%8.2f s] peak memory %.0f MB on the largest rank (%.2f KB per owned cell), %.2f GB in "
+        "all\n",
+        log.elapsed(), double(largest) / 1e6,
+        cells > 0 ? double(largest) / double(cells) / 1e3 : 0.0, all / 1e9);
 }
 
 } // namespace spinflex::app

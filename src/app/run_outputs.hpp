@@ -95,9 +95,9 @@ FileWriteReport write_fields(const Communicator& world, const DistributedMesh& m
                              FlowSolver& solver, const std::string& path, double time,
                              const Provenance& provenance);
 
-// The run's memory so far, as one log line (collective): the largest rank's peak resident
-// set, per owned cell of that rank, and the sum over ranks, e.g. "peak memory 1276 MB on
-// the largest rank (2.26 KB per owned cell), 2.5 GB in all".
-std::string peak_memory_summary(const Communicator& world, const Mesh& mesh);
+// Logs the run's memory so far (collective): the largest rank's peak resident set, per
+// owned cell of that rank, and the sum over ranks, e.g. "[ 10.26 s] peak memory 1313 MB on
+// the largest rank (2.33 KB per owned cell), 2.62 GB in all".
+void log_peak_memory(const RunLog& log, const Communicator& world, const Mesh& mesh);
 
 } // namespace spinflex::app

@@ -444,8 +444,7 @@ int UnsteadyRun::stop_early(const std::string& reason) {
         elapsed(), reason.c_str(), step_->step(), case_.time.steps, step_->time(),
         describe(checkpoint).c_str(), describe(solution).c_str(),
         paths_.path("_checkpoint.h5").c_str());
-    const std::string memory = peak_memory_summary(world_, mesh_.mesh);
-    log("[%8.2f s] %s\n", elapsed(), memory.c_str());
+    log_peak_memory(log, world_, mesh_.mesh);
     return kStoppedExitCode;
 }
 
@@ -514,8 +513,7 @@ int UnsteadyRun::run() {
     log("[%8.2f s] wrote %s, %s and the history%s%s\n", elapsed(), describe(solution).c_str(),
         describe(last_checkpoint_).c_str(), surface_ ? "; wall series " : "",
         surface_ ? surface_->xdmf_path().c_str() : "");
-    const std::string memory = peak_memory_summary(world_, mesh_.mesh);
-    log("[%8.2f s] %s\n", elapsed(), memory.c_str());
+    log_peak_memory(log, world_, mesh_.mesh);
     if (solver_->krylov_fallbacks() > 0)
         log("[%8.2f s] note: %lld Newton-Krylov iterations gave a non-finite step and fell back to "
             "LU-SGS (lower the CFL number if this is frequent)\n",

@@ -1,5 +1,6 @@
-// Large arrays on transparent huge pages (linked into the spinflex executable and the
-// unit tests as objects: a static library would not be sure to replace operator new).
+// Large arrays on transparent huge pages (linked as objects into the spinflex executable,
+// the unit tests and the benchmarks: from a static library the replacement of operator
+// new would not be sure to be linked).
 //
 // Why: a fine-mesh run touches about a gigabyte per rank for the first time during its
 // set-up (the stencil coefficients alone are 0.8 KB per cell), and on 4 KB pages every
