@@ -95,7 +95,8 @@ add_library(spinflex_structure STATIC
   src/structure/beam_model.cpp src/structure/modal_model.cpp src/structure/spinning_terms.cpp
   src/structure/state_space.cpp src/structure/hlm_integrator.cpp src/structure/exact_integrator.cpp
   src/structure/natural_frequencies.cpp src/structure/agard_modes.cpp src/structure/modal_file.cpp
-  src/structure/thin_plate_spline.cpp src/structure/structure_config.cpp)
+  src/structure/thin_plate_spline.cpp src/structure/grid_bilinear_shapes.cpp
+  src/structure/structure_config.cpp)
 target_link_libraries(spinflex_structure PUBLIC spinflex_io Eigen3::Eigen yaml-cpp)
 
 add_library(spinflex_analysis STATIC src/analysis/matrix_pencil.cpp src/analysis/flutter_search.cpp)

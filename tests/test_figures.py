@@ -111,5 +111,31 @@ with tempfile.TemporaryDirectory() as folder:
     except SystemExit as error:
         expect("does not reach step 59" in str(error),
                "a first run that ends before the continuation's start is refused: %s" % error)
+
+# scripts/agard_mode_shapes.py: both interpolants hold the grid values, and the shapes as
+# interpolated are nearly mass-orthonormal for a uniform wing of the mass-ratio mass (the
+# file's normalization, 0.1129848 kg per mode, is a published number; inches left
+# unconverted would be 1550x off, a shape not clamped or misread some percent).
+import agard_mode_shapes as shapes_check  # noqa: E402
+grid_file = os.path.join(os.path.dirname(__file__), "..", "cases", "agard445", "445.6-modes.dat")
+grid_points, grid_raw = shapes_check.read_grid(grid_file)
+grid_shapes = shapes_check.clamp_root(grid_points, grid_raw)
+largest = np.abs(grid_shapes).max()
+spline_values = shapes_check.ThinPlateSpline(grid_points, grid_shapes)(grid_points)
+expect(np.abs(spline_values - grid_shapes).max() < 1e-9 * largest,
+       "the thin-plate spline holds the 121 grid values")
+bilinear_values = shapes_check.bilinear(grid_points, grid_shapes, grid_points)
+expect(np.abs(bilinear_values - grid_shapes).max() < 1e-12 * largest,
+       "the bilinear interpolant holds the 121 grid values")
+queries, area, thickness = shapes_check.planform_samples(grid_points, 61, 61)
+expect(abs(area.sum() - 0.5 * (0.5587 + 0.3682) * 0.762) < 1e-9, "the planform area 0.35315 m^2")
+mass = shapes_check.generalized_masses(
+    shapes_check.ThinPlateSpline(grid_points, grid_shapes)(queries),
+    shapes_check.sample_masses(area, thickness)) / shapes_check.GENERALIZED_MASS_KG
+expect(np.all(np.abs(np.diag(mass) - 1) < 0.06) and
+       np.abs(mass - np.diag(np.diag(mass))).max() < 0.08,
+       "generalized masses of a uniform wing within 6 %% of the file's, off-diagonal under "
+       "8 %%: diagonal %s, largest off-diagonal %.3f" %
+       (np.round(np.diag(mass), 4), np.abs(mass - np.diag(np.diag(mass))).max()))
 print("figures: %d failed" % failures)
 sys.exit(1 if failures else 0)

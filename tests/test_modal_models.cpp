@@ -1,7 +1,9 @@
 // AGARD 445.6 modal model from its grid file, thin-plate-spline shapes at arbitrary
 // points, and the modal HDF5 file round trip.
 #include "core/constants.hpp"
+#include "core/error.hpp"
 #include "structure/agard_modes.hpp"
+#include "structure/grid_bilinear_shapes.hpp"
 #include "structure/modal_file.hpp"
 #include "structure/natural_frequencies.hpp"
 #include "structure/state_space.hpp"
@@ -10,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 using namespace spinflex;
 
@@ -53,6 +56,55 @@ TEST(AgardModel, InterpolatedShapesReproduceTheGridValues) {
     // The root is clamped.
     for (std::size_t p = 0; p < 11; ++p)
         EXPECT_EQ(norm(grid.shapes_m[0][p]), 0.0);
+}
+
+TEST(AgardModel, BilinearShapesHoldTheGridValuesAndLinearFields) {
+    ModalGrid grid = read_agard_modes(case_file("agard445/445.6-modes.dat"), 2);
+    const GridBilinearShapes shapes(grid);
+    for (int mode = 0; mode < 2; ++mode)
+        for (std::size_t p = 0; p < grid.points_m.size(); ++p)
+            EXPECT_LT(
+                norm(shapes.displacement(mode, grid.points_m[p], "wall") - grid.shapes_m[mode][p]),
+                1e-15)
+                << "mode " << mode + 1 << " point " << p;
+    // A field linear in (x, y) is reproduced between the grid points, on the grid's
+    // planform (straight edges through its root and tip rows' end points; the root row
+    // ends at x = 21.96 in, 0.9 mm before the wing's trailing edge at 21.996 in).
+    const auto linear = [](double x, double y) { return Vec3{0.1 + 0.3 * x, -0.2 * y, x - 2 * y}; };
+    for (std::size_t p = 0; p < grid.points_m.size(); ++p)
+        grid.shapes_m[1][p] = linear(grid.points_m[p].x, grid.points_m[p].y);
+    const GridBilinearShapes linear_shapes(grid);
+    for (double y : {0.0, 0.037, 0.4, 0.7501, 0.762})
+        for (double fraction : {0.0, 0.013, 0.31, 0.5, 0.97, 1.0}) {
+            const double leading = grid.points_m[110].x * y / 0.762;
+            const double trailing =
+                grid.points_m[10].x + (grid.points_m[120].x - grid.points_m[10].x) * y / 0.762;
+            const double chord = trailing - leading;
+            const double x = leading + fraction * chord;
+            EXPECT_LT(norm(linear_shapes.displacement(1, {x, y, 0.01}, "wall") - linear(x, y)),
+                      1e-12)
+                << "y " << y << " chord fraction " << fraction;
+        }
+    // Outside the span: the tip row's values.
+    EXPECT_LT(norm(linear_shapes.displacement(1, {0.8094, 0.8, 0}, "wall") - linear(0.8094, 0.762)),
+              1e-12);
+}
+
+TEST(AgardModel, AnUnknownInterpolationIsAnErrorNamingTheKeyAndItsChoices) {
+    const std::string path = testing::TempDir() + "structure_unknown_interpolation.yaml";
+    std::ofstream(path) << "structure:\n  model: grid\n  grid:\n    file: "
+                        << case_file("agard445/445.6-modes.dat")
+                        << "\n    modes: 1\n    frequencies_hz: [9.6]\n"
+                           "    generalized_mass_lbf_s2_per_in: 1.0\n    interpolation: cubic\n";
+    try {
+        read_structure_config(path);
+        FAIL() << "an unknown interpolation was accepted";
+    } catch (const Error& error) {
+        const std::string message = error.what();
+        EXPECT_NE(message.find("interpolation"), std::string::npos) << message;
+        EXPECT_NE(message.find("thin_plate_spline, bilinear"), std::string::npos) << message;
+        EXPECT_NE(message.find(path), std::string::npos) << message;
+    }
 }
 
 TEST(ThinPlateSpline, ReproducesLinearFieldsEverywhere) {

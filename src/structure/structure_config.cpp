@@ -3,6 +3,7 @@
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "core/yaml_config.hpp"
+#include "structure/grid_bilinear_shapes.hpp"
 #include "structure/modal_file.hpp"
 
 namespace spinflex {
@@ -44,8 +45,8 @@ BeamDefinition read_beam(const ConfigSection& section) {
 }
 
 StructureCase read_grid(const ConfigSection& section) {
-    section.allow_only(
-        {"file", "modes", "frequencies_hz", "generalized_mass_lbf_s2_per_in", "damping_ratio"});
+    section.allow_only({"file", "modes", "frequencies_hz", "generalized_mass_lbf_s2_per_in",
+                        "damping_ratio", "interpolation"});
     const int modes = section.required_count("modes", 1, 6);
     const std::vector<double> frequencies = section.numbers("frequencies_hz");
     if (modes < 1 || int(frequencies.size()) != modes)
@@ -61,7 +62,14 @@ StructureCase read_grid(const ConfigSection& section) {
         modes, generalized_mass_si(section.number("generalized_mass_lbf_s2_per_in")));
     result.modal.damping_ratios =
         Eigen::VectorXd::Constant(modes, section.number("damping_ratio", 0.0));
-    result.shapes = std::make_shared<GridModeShapes>(grid);
+    const std::string interpolation = section.text("interpolation", "thin_plate_spline");
+    if (interpolation == "thin_plate_spline")
+        result.shapes = std::make_shared<GridModeShapes>(grid);
+    else if (interpolation == "bilinear")
+        result.shapes = std::make_shared<GridBilinearShapes>(grid);
+    else
+        section.fail("interpolation", "unknown interpolation '" + interpolation +
+                                          "' (valid: thin_plate_spline, bilinear)");
     return result;
 }
 

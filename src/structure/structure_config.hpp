@@ -4,7 +4,8 @@
 //     model: beam | grid | modal_file
 //     beam: {length, bending_stiffness, mass_per_length, elements, bending_pairs,
 //            damping_ratio, point_masses: [{x, mass}], fin_sets: [{marker, x}]}
-//     grid: {file, modes, frequencies_hz, generalized_mass_lbf_s2_per_in, damping_ratio}
+//     grid: {file, modes, frequencies_hz, generalized_mass_lbf_s2_per_in, damping_ratio,
+//            interpolation: thin_plate_spline (default) | bilinear}
 //     modal_file: FILE.h5
 //   structure: {file: structure.yaml}     (its `structure` section; path relative to the case)
 // The spin is not a property of the structure: it is the case's rigid motion (the
