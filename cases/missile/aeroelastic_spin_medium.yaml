@@ -5,9 +5,12 @@
 #   run cases/missile/steady_medium.yaml first (its checkpoint is the start here)
 # The spin starts impulsively from the steady flow at t = 0 (the same in the no-spin case,
 # at rate 0); the structure moves from the first step.
-# The paper-size mesh, for clusters (scripts/cluster/missile_coupled.slurm). Measured here
-# on 2 ranks (scripts/bench-coupling.sh, 5 steps): 56 s per step, and the sub-iterations of
-# the start reached 0.6-2.0 of the 3 orders in 20 (docs/performance.md): not validated yet.
+# The paper-size mesh, for clusters (scripts/cluster/missile_coupled.slurm). Sub-iterations:
+# LU-SGS, not the coarse cases' Newton-Krylov: on this mesh the impulsive start (the steady
+# flow on the mesh bent to eta_1 = 1) stalls Newton-Krylov (0.6-2.0 of the 3 orders in 20
+# Newton steps, 56-109 s per step) and the flow diverges by step 8; 80 LU-SGS iterations
+# at CFL 20 give 2.55-2.85 orders per step, rising, at 13.5 s per step on 2 ranks (about
+# 19 h per second of flight; docs/validation.md). The same eta_1 as Newton-Krylov to 1e-5.
 case: missile_aeroelastic_spin_medium
 mesh:
   file: mesh/missile_medium.msh
@@ -22,10 +25,7 @@ numerics:
   flux: ausm_plus
   order: 2
   limiter: venkatakrishnan
-  pseudo_time_solver: newton_krylov   # see spin_coarse.yaml
-  krylov_iterations: 8
-  krylov_tolerance: 0.03
-  preconditioner: block_ilu
+  pseudo_time_solver: lu_sgs
 boundaries:
   wall: slip_wall
   farfield: farfield
@@ -33,8 +33,8 @@ time:
   mode: unsteady
   time_step: 2.0e-4          # s
   steps: 5000
-  cfl: 1000
-  max_subiterations: 20
+  cfl: 20
+  max_subiterations: 80
   subiteration_drop_orders: 3
 motion:
   type: spin                 # the one rigid motion: the mesh and the spinning-body terms
@@ -55,5 +55,5 @@ forces:
 output:
   directory: ../../results/missile_aeroelastic_spin_medium
   progress_every: 10
-  checkpoint_every: 250
-  fields_every: 50
+  checkpoint_every: 100       # 13.5 s per step here: a restart loses at most 23 min
+  fields_every: 250           # 39 MB each
