@@ -121,7 +121,8 @@ grid_file = os.path.join(os.path.dirname(__file__), "..", "cases", "agard445", "
 grid_points, grid_raw = shapes_check.read_grid(grid_file)
 grid_shapes = shapes_check.clamp_root(grid_points, grid_raw)
 largest = np.abs(grid_shapes).max()
-spline_values = shapes_check.ThinPlateSpline(grid_points, grid_shapes)(grid_points)
+grid_spline = shapes_check.ThinPlateSpline(grid_points, grid_shapes)
+spline_values = grid_spline(grid_points)
 expect(np.abs(spline_values - grid_shapes).max() < 1e-9 * largest,
        "the thin-plate spline holds the 121 grid values")
 bilinear_values = shapes_check.bilinear(grid_points, grid_shapes, grid_points)
@@ -130,7 +131,7 @@ expect(np.abs(bilinear_values - grid_shapes).max() < 1e-12 * largest,
 queries, area, thickness = shapes_check.planform_samples(grid_points, 61, 61)
 expect(abs(area.sum() - 0.5 * (0.5587 + 0.3682) * 0.762) < 1e-9, "the planform area 0.35315 m^2")
 mass = shapes_check.generalized_masses(
-    shapes_check.ThinPlateSpline(grid_points, grid_shapes)(queries),
+    grid_spline(queries),
     shapes_check.sample_masses(area, thickness)) / shapes_check.GENERALIZED_MASS_KG
 expect(np.all(np.abs(np.diag(mass) - 1) < 0.06) and
        np.abs(mass - np.diag(np.diag(mass))).max() < 0.08,

@@ -23,11 +23,11 @@ GridBilinearShapes::GridBilinearShapes(const ModalGrid& grid) : grid_(grid) {
     const auto& points = grid_.points_m;
     const double same_y_m = 1e-9;
     for (std::size_t p = 0; p < points.size();) {
-        Station station{points[p].y, p, {}};
         std::size_t end = p;
-        while (end < points.size() && std::abs(points[end].y - station.y_m) < same_y_m)
+        while (end < points.size() && std::abs(points[end].y - points[p].y) < same_y_m)
             ++end;
         const double leading = points[p].x, trailing = points[end - 1].x;
+        Station station{points[p].y, p, leading, trailing, {}};
         if (end - p < 2 || !(trailing > leading))
             throw Error("modal grid: the row at y = " + std::to_string(station.y_m) +
                         " m needs at least two points from the leading to the trailing edge");
@@ -58,15 +58,9 @@ Vec3 GridBilinearShapes::displacement(int mode, const Vec3& point, const std::st
     const auto [j, t] = bracket(station_y_m_, point.y);
     const Station& inner = stations_[j];
     const Station& outer = stations_[j + 1];
-    const auto edges = [&](const Station& s) {
-        return std::pair{grid_.points_m[s.first].x,
-                         grid_.points_m[s.first + s.chord_fractions.size() - 1].x};
-    };
     // The local chord between the two rows: straight leading and trailing edges.
-    const auto [inner_leading, inner_trailing] = edges(inner);
-    const auto [outer_leading, outer_trailing] = edges(outer);
-    const double leading = inner_leading + t * (outer_leading - inner_leading);
-    const double trailing = inner_trailing + t * (outer_trailing - inner_trailing);
+    const double leading = inner.leading_m + t * (outer.leading_m - inner.leading_m);
+    const double trailing = inner.trailing_m + t * (outer.trailing_m - inner.trailing_m);
     const double chord_fraction = (point.x - leading) / (trailing - leading);
     return along_station(mode, inner, chord_fraction) * (1 - t) +
            along_station(mode, outer, chord_fraction) * t;

@@ -24,7 +24,8 @@ class GridBilinearShapes final : public ModeShapeField {
   private:
     struct Station {
         double y_m;
-        std::size_t first; // index of the row's first point in the grid
+        std::size_t first;            // index of the row's first point in the grid
+        double leading_m, trailing_m; // x of its first and last points
         std::vector<double> chord_fractions;
     };
     Vec3 along_station(int mode, const Station& station, double chord_fraction) const;
