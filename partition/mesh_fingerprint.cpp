@@ -1,25 +1,11 @@
 #include "partition/mesh_fingerprint.hpp"
 
-#include <bit>
+#include "core/fnv_hash.hpp"
+
 #include <cstdio>
 
 namespace spinflex {
 namespace {
-
-// FNV-1a, 64 bits.
-struct Fnv {
-    std::uint64_t h = 14695981039346656037ull;
-    void add(std::uint64_t value) {
-        for (int k = 0; k < 8; ++k) {
-            h ^= (value >> (8 * k)) & 0xff;
-            h *= 1099511628211ull;
-        }
-    }
-    void add(const Vec3& x) {
-        add(std::bit_cast<std::uint64_t>(x.x)), add(std::bit_cast<std::uint64_t>(x.y)),
-            add(std::bit_cast<std::uint64_t>(x.z));
-    }
-};
 
 // Adds a record's hash to the four 16-bit lane sums (exact in 64 bits for 2^47 records).
 void accumulate(std::vector<long long>& lanes, std::uint64_t hash) {

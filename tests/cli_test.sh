@@ -283,6 +283,41 @@ spin_case spin_term $((${stopped:-0} + 2)) "$work/flow/wedge_full_checkpoint.h5"
 check "--restart continues it for 2 more steps" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_term.yaml" --restart "$work/flow/spin_term_checkpoint.h5"
 check_output "from the step it stopped at" "$work/out.txt" "restarted from .* at step ${stopped:-none},"
 check_output "to its end" "$work/out.txt" "step *$((${stopped:-0} + 2)) "
+# time.start: steps 1-2 by LU-SGS, then the case's Newton-Krylov (told apart by their
+# residual evaluations per sub-iteration); a restart inside the start phase continues bit
+# for bit.
+started_case() { # name steps [restart file]
+  spin_case "$@"
+  sed -i 's/^time: {\(.*\)}$/time: {\1, start: {steps: 2, pseudo_time_solver: lu_sgs, cfl: 5, max_subiterations: 6}}/' "$work/$1.yaml"
+}
+started_case spin_started 4 "$work/flow/wedge_full_checkpoint.h5"
+check "a start phase of 2 LU-SGS steps, then Newton-Krylov" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_started.yaml"
+check_output "said in the log" "$work/out.txt" "start: steps 1-2 with lu_sgs sub-iterations (at most 6, CFL 5), then newton_krylov (CFL 100)"
+check "LU-SGS in steps 1-2, Newton-Krylov in 3-4 (residuals per sub-iteration)" /usr/bin/python3 -c "
+import h5py, sys
+h = h5py.File('$work/flow/spin_started_history.h5')['history']
+cols = bytes(h.attrs['columns']).decode().split(',')
+rows = {int(r[cols.index('step')]): r for r in h[...]}
+per = lambda s: (rows[s][cols.index('residual_evaluations')], rows[s][cols.index('subiterations')])
+# LU-SGS: one residual per sub-iteration, one to stop on, one for the step's start; a
+# Newton step takes one per Krylov iteration besides its own
+lusgs = all(per(s)[0] <= per(s)[1] + 2 for s in (1, 2))
+newton = all(per(s)[0] >= 2 * per(s)[1] + 2 for s in (3, 4))
+print([per(s) for s in (1, 2, 3, 4)])
+sys.exit(0 if lusgs and newton else 1)"
+started_case spin_started_first 1 "$work/flow/wedge_full_checkpoint.h5"
+check "the start phase, 1 step" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_started_first.yaml"
+started_case spin_started_second 4 "$work/flow/spin_started_first_checkpoint.h5"
+check "and 3 more after a restart" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_started_second.yaml"
+check "a restart in the start phase continues bit for bit" h5diff "$work/flow/spin_started_checkpoint.h5" "$work/flow/spin_started_second_checkpoint.h5" /fields/state /fields/state
+flow_case started_steady 10
+sed -i 's/^time: {\(.*\)}$/time: {\1, start: {steps: 2}}/' "$work/started_steady.yaml"
+check "time.start in a steady run is refused" expect_exit 1 "$spinflex" run "$work/started_steady.yaml"
+check_output "saying what it is for" "$work/err.txt" "started_steady.yaml:.*'time.start': is for unsteady runs"
+started_case started_bad 4 "$work/flow/wedge_full_checkpoint.h5"
+sed -i 's/max_subiterations: 6}}/max_subiterations: 6, limiter: none}}/' "$work/started_bad.yaml"
+check "an unknown key in time.start is refused" expect_exit 1 "$spinflex" run "$work/started_bad.yaml"
+check_output "naming the valid ones" "$work/err.txt" "unknown key 'time.start.limiter' (valid keys: steps, pseudo_time_solver, cfl, max_subiterations)"
 flow_case bad_name 10
 sed -i 's|^case: bad_name|case: ../../escaped|' "$work/bad_name.yaml"
 check "a case name that is a path is refused" expect_exit 1 "${mpirun[@]}" -np 2 "$spinflex" run "$work/bad_name.yaml"
@@ -521,10 +556,11 @@ coupled_case coupled_second 4 "" first # the case starts from the steady flow; -
 check "2 more after a restart (run --restart)" "${mpirun[@]}" -np 2 "$spinflex" run "$work/coupled_second.yaml" --restart "$work/coupled/restart_from.h5"
 check_output "restart continues at step 2" "$work/out.txt" "restarted from .* at step 2, t = 0.0002"
 check_output "and reports the mesh it restored" "$work/out.txt" "state at the restart: .* smallest cell volume ratio 0.9"
+check_output "and takes the modal morphs from the checkpoint (no selection)" "$work/out.txt" "one morph per mode (.* s, the selections restored from the checkpoint)"
 check "run --restart of a missing file is refused" expect_exit 1 "${mpirun[@]}" -np 2 "$spinflex" run "$work/coupled_second.yaml" --restart "$work/coupled/no_such_checkpoint.h5"
 check_output "naming it" "$work/err.txt" "no_such_checkpoint.h5: no such file"
 check "coupled restart: the same history, bit for bit" compare_histories "$work/coupled/two/coupled_2_history.h5" "$work/coupled/first/coupled_second_history.h5" 0
-for field in /fields/state /fields/state_n /components/structure/state /components/structure/hlm_rate /components/motion/eta /components/motion/eta_previous; do
+for field in /fields/state /fields/state_n /components/structure/state /components/structure/hlm_rate /components/motion/eta /components/motion/eta_previous /components/modal_morph/mode_1 /components/modal_morph/fingerprint; do
   check "coupled restart: $field bit for bit" h5diff "$work/coupled/two/coupled_2_checkpoint.h5" "$work/coupled/first/coupled_second_checkpoint.h5" $field $field
 done
 cat > "$work/bad_centre.yaml" <<YAML

@@ -257,6 +257,47 @@ TEST(MeshMotion, SupportSetIsReusedUntilItsErrorExceedsTheTolerance) {
     EXPECT_LE(other_shape.max_wall_error, 1e-3);
 }
 
+TEST(MeshMotion, SavedModalMorphsGiveTheSameMeshWithoutSelectingAndOnlyForTheirInputs) {
+    const auto beam = missile_beam();
+    auto morphed = [&](const ComponentState* saved, double scale, double tolerance,
+                       ComponentState* save, bool* restored) {
+        DistributedMesh distributed = distribute_mesh(world(), test::mesh("missile_coarse.msh"));
+        MeshMotionSettings settings;
+        settings.rbf.tolerance = tolerance;
+        MeshMotion motion(world(), distributed, settings);
+        std::vector<std::vector<Vec3>> shapes{
+            mode_on_wall(motion, distributed.mesh, *beam, 0, 0.1 * scale),
+            mode_on_wall(motion, distributed.mesh, *beam, 2, 0.1)};
+        const auto reports = motion.set_modal_fields(shapes, saved);
+        if (save) *save = motion.save_modal_morph();
+        *restored = motion.modal_morph_restored();
+        EXPECT_EQ(reports.size(), 2u);
+        motion.update_modal(0.0, std::vector<double>{0.7, -0.4});
+        return distributed.mesh.nodes;
+    };
+    ComponentState saved;
+    bool restored = true;
+    const std::vector<Vec3> selected = morphed(nullptr, 1.0, 1e-2, &saved, &restored);
+    EXPECT_FALSE(restored);
+    ASSERT_EQ(saved.get("morph", "fingerprint").size(), 2u);
+    EXPECT_GT(saved.get("morph", "mode_2").size(), 10u);
+    // The saved morphs: no selection, the same node positions bit for bit.
+    const std::vector<Vec3> again = morphed(&saved, 1.0, 1e-2, nullptr, &restored);
+    EXPECT_TRUE(restored);
+    ASSERT_EQ(again.size(), selected.size());
+    for (std::size_t n = 0; n < again.size(); ++n)
+        ASSERT_EQ(norm(again[n] - selected[n]), 0.0) << "node " << n;
+    // Another mode shape, or another RBF setting: the saved morphs are not used.
+    morphed(&saved, 0.5, 1e-2, nullptr, &restored);
+    EXPECT_FALSE(restored);
+    morphed(&saved, 1.0, 2e-2, nullptr, &restored);
+    EXPECT_FALSE(restored);
+    ComponentState truncated = saved;
+    truncated.values.erase("mode_2");
+    morphed(&truncated, 1.0, 1e-2, nullptr, &restored);
+    EXPECT_FALSE(restored);
+}
+
 TEST(MeshMotion, AgardWingTwistedByItsFirstTorsionModeStaysValid) {
     DistributedMesh distributed = distribute_mesh(world(), test::mesh("agard445_coarse.msh"));
     MeshMotionSettings settings;

@@ -369,3 +369,81 @@ TEST(TimeHistory, AppendsRowsAndContinuesAfterReopen) {
     EXPECT_EQ(rows[3 * 300 + 1], 301.0);
     EXPECT_EQ(rows[3 * 150 + 2], -150.0);
 }
+
+TEST(Hdf5File, ParallelRowsWrittenInManyPassesReadBackExactly) {
+    // Rank r writes rows r, r + P, ... in descending order, three columns each, but not
+    // the multiples of 11, which must read back as zero; the passes of 7 values per rank
+    // cut rows and blocks at every place a pass boundary can fall.
+    const std::size_t global_rows = 1000, columns = 3;
+    const std::size_t ranks = std::size_t(world().size()), rank = std::size_t(world().rank());
+    std::vector<std::int64_t> rows;
+    std::vector<double> values;
+    for (std::size_t row = global_rows; row-- > 0;) {
+        if (row % ranks != rank || row % 11 == 0) continue;
+        rows.push_back(std::int64_t(row));
+        for (std::size_t k = 0; k < columns; ++k)
+            values.push_back(double(row) * 10.0 + double(k) + 0.25);
+    }
+    const std::string path =
+        output_dir() + "/rows_in_passes_" + std::to_string(world().size()) + ".h5";
+    for (std::size_t per_pass : {std::size_t(7), std::size_t(1) << 20}) {
+        {
+            Hdf5File file(path, Hdf5Mode::create, true);
+            file.set_values_per_pass(per_pass);
+            file.write_rows<double>("/values", global_rows, columns, rows, values);
+        }
+        world().barrier();
+        if (world().is_root()) {
+            const std::vector<double> read = Hdf5File(path, Hdf5Mode::read).read<double>("/values");
+            ASSERT_EQ(read.size(), global_rows * columns);
+            for (std::size_t row = 0; row < global_rows; ++row)
+                for (std::size_t k = 0; k < columns; ++k)
+                    ASSERT_EQ(read[row * columns + k],
+                              row % 11 == 0 ? 0.0 : double(row) * 10.0 + double(k) + 0.25)
+                        << "row " << row << " column " << k << ", " << per_pass << " per pass";
+        }
+        world().barrier();
+    }
+}
+
+TEST(Hdf5File, RowRunsLandAtTheirStartsInAnyPassAndInSerialFiles) {
+    // Records of 1-4 values, dealt round-robin to the ranks: record j starts where the
+    // records before it end and holds 1000 j + k; a record straddles every pass boundary
+    // with 7 values per pass.
+    const std::size_t records = 300, ranks = std::size_t(world().size());
+    std::vector<std::int64_t> starts, offsets{0}, values;
+    std::vector<std::int64_t> expected;
+    for (std::size_t j = 0; j < records; ++j) {
+        const std::size_t length = 1 + j % 4;
+        if (j % ranks == std::size_t(world().rank())) {
+            starts.push_back(std::int64_t(expected.size()));
+            for (std::size_t k = 0; k < length; ++k)
+                values.push_back(std::int64_t(1000 * j + k));
+            offsets.push_back(std::int64_t(values.size()));
+        }
+        for (std::size_t k = 0; k < length; ++k)
+            expected.push_back(std::int64_t(1000 * j + k));
+    }
+    const std::string path = output_dir() + "/row_runs_" + std::to_string(world().size()) + ".h5";
+    for (std::size_t per_pass : {std::size_t(7), std::size_t(1) << 18}) {
+        {
+            Hdf5File file(path, Hdf5Mode::create, true);
+            file.set_values_per_pass(per_pass);
+            file.write_row_runs<std::int64_t>("/topology", expected.size(), starts, offsets,
+                                              values);
+        }
+        world().barrier();
+        if (world().is_root()) {
+            EXPECT_EQ(Hdf5File(path, Hdf5Mode::read).read<std::int64_t>("/topology"), expected)
+                << per_pass << " per pass";
+        }
+        world().barrier();
+    }
+    if (world().size() > 1) return;
+    const std::string serial = output_dir() + "/row_runs_serial.h5";
+    {
+        Hdf5File file(serial, Hdf5Mode::create);
+        file.write_row_runs<std::int64_t>("/topology", expected.size(), starts, offsets, values);
+    }
+    EXPECT_EQ(Hdf5File(serial, Hdf5Mode::read).read<std::int64_t>("/topology"), expected);
+}

@@ -6,11 +6,14 @@
 # The spin starts impulsively from the steady flow at t = 0 (the same in the no-spin case,
 # at rate 0); the structure moves from the first step.
 # The paper-size mesh, for clusters (scripts/cluster/missile_coupled.slurm). Sub-iterations:
-# LU-SGS, not the coarse cases' Newton-Krylov: on this mesh the impulsive start (the steady
-# flow on the mesh bent to eta_1 = 1) stalls Newton-Krylov (0.6-2.0 of the 3 orders in 20
-# Newton steps, 56-109 s per step) and the flow diverges by step 8; 80 LU-SGS iterations
-# at CFL 20 give 2.55-2.85 orders per step, rising, at 13.5 s per step on 2 ranks (about
-# 19 h per second of flight; docs/validation.md). The same eta_1 as Newton-Krylov to 1e-5.
+# the impulsive start (the steady flow on the mesh bent to eta_1 = 1) stalls Newton-Krylov
+# on this mesh (0.6-2.0 of the 3 orders in 20 Newton steps, 56-109 s per step, and the flow
+# diverges by step 8), so the first 100 steps take LU-SGS (80 iterations at CFL 20: about
+# 3 orders in 63-77, 7.5-9 s per step on 2 ranks, quiet); from step 101 on Newton-Krylov as
+# on the coarse mesh: 3 orders in 4-6 Newton steps (37-55 residual evaluations, 11-14 s per
+# step) with Q within 0.5-2.7e-5 of a 5-order solution, where LU-SGS's 3 orders leave it
+# 0.4-1.1e-4 off (measured from the step-100 state, docs/validation.md): accuracy bought
+# for 40 % more time per step; about 17 h per second of flight on 2 cores.
 case: missile_aeroelastic_nospin_medium
 mesh:
   file: mesh/missile_medium.msh
@@ -25,7 +28,10 @@ numerics:
   flux: ausm_plus
   order: 2
   limiter: venkatakrishnan
-  pseudo_time_solver: lu_sgs
+  pseudo_time_solver: newton_krylov   # after time.start's steps; see spin_coarse.yaml
+  krylov_iterations: 8
+  krylov_tolerance: 0.03
+  preconditioner: block_ilu
 boundaries:
   wall: slip_wall
   farfield: farfield
@@ -33,9 +39,14 @@ time:
   mode: unsteady
   time_step: 2.0e-4          # s
   steps: 5000
-  cfl: 20
-  max_subiterations: 80
+  cfl: 1000
+  max_subiterations: 20
   subiteration_drop_orders: 3
+  start:                     # steps 1-100: LU-SGS through the impulsive start
+    steps: 100
+    pseudo_time_solver: lu_sgs
+    cfl: 20
+    max_subiterations: 80
 motion:
   type: spin                 # the same rigid motion as aeroelastic_spin_coarse.yaml, at rate 0
   spin_rate: 0.0
@@ -55,5 +66,5 @@ forces:
 output:
   directory: ../../results/missile_aeroelastic_nospin_medium
   progress_every: 10
-  checkpoint_every: 100       # 13.5 s per step here: a restart loses at most 23 min
+  checkpoint_every: 100       # 11-14 s per step here: a restart loses at most 25 min
   fields_every: 250           # 39 MB each

@@ -52,8 +52,10 @@ std::string StopCheck::should_stop() {
     long long code = received_stop_signal();
     if (max_wall_time_s_ > 0.0) {
         const double elapsed = std::chrono::duration<double>(now - job_start_).count();
-        // The reserve is for the checkpoint and solution still to be written.
-        const double reserve = std::min(60.0, 0.05 * max_wall_time_s_);
+        // The reserve is for the checkpoint and solution still to be written: 5 % of the
+        // limit, at least 0.5 s (a loaded machine's scheduling and a small write took 0.16
+        // s after a 3 s limit's decision), at most 60 s.
+        const double reserve = std::min(60.0, std::max(0.5, 0.05 * max_wall_time_s_));
         if (elapsed + 2.0 * longest_interval_s_ + reserve > max_wall_time_s_) code = kWallLimitCode;
     }
     // The ranks' clocks and signals differ: the largest code decides for all.

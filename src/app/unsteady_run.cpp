@@ -25,6 +25,17 @@
 namespace spinflex::app {
 namespace {
 
+// A checkpoint's component states; none when there is no such file or it cannot be read
+// (start_or_resume reads it again and reports that).
+ComponentStates components_if_readable(const std::string& path) {
+    if (path.empty()) return {};
+    try {
+        return read_checkpoint_components(path);
+    } catch (const Error&) {
+        return {};
+    }
+}
+
 class UnsteadyRun {
   public:
     UnsteadyRun(const Communicator& world, DistributedMesh& mesh, const ConfigSection& root,
@@ -83,7 +94,12 @@ UnsteadyRun::UnsteadyRun(const Communicator& world, DistributedMesh& mesh,
       log(world, paths.job_start), rigid_(parts_.rigid) {
     std::filesystem::create_directories(paths_.output_directory);
     set_up_coupling(root);
-    parts_ = make_moving_parts(world_, mesh_, case_, coupled_ ? &*coupled_ : nullptr);
+    // A restart's saved morphs spare the selections.
+    const ComponentStates saved =
+        coupled_ ? components_if_readable(paths_.restart_file) : ComponentStates{};
+    const auto morph = saved.find("modal_morph");
+    parts_ = make_moving_parts(world_, mesh_, case_, coupled_ ? &*coupled_ : nullptr,
+                               morph == saved.end() ? nullptr : &morph->second);
     motion_ = parts_.motion.get(), modal_ = parts_.modal.get(), structure_ = parts_.structure.get();
     report_motion();
     // The flow solver takes the undeformed mesh; start() deforms it to eta(0) and makes
@@ -118,9 +134,10 @@ void UnsteadyRun::set_up_coupling(const ConfigSection& root) {
 
 void UnsteadyRun::report_motion() const {
     if (!modal_) return;
-    log("[%8.2f s] mesh motion: %s RBF, support radius %.4g m; one morph per mode (%.2f s):",
+    log("[%8.2f s] mesh motion: %s RBF, support radius %.4g m; one morph per mode (%.2f s%s):",
         elapsed(), name(coupled_->aeroelastic.mesh_motion.rbf.basis).c_str(),
-        parts_.support_radius_m, parts_.seconds_morph);
+        parts_.support_radius_m, parts_.seconds_morph,
+        parts_.morph_restored ? ", the selections restored from the checkpoint" : "");
     for (std::size_t j = 0; j < parts_.selections.size(); ++j)
         log(" %zu: %d points (wall error %.1e)", j + 1, parts_.selections[j].support_points,
             parts_.selections[j].max_error);
@@ -475,6 +492,12 @@ int UnsteadyRun::run() {
         elapsed(), time.steps, time.time_step_s, time.max_subiterations,
         time.subiteration_drop_orders, stop.c_str(), case_.motion.type.c_str(),
         coupled_ ? ", coupled with the structure" : "");
+    if (time.start.steps > 0)
+        log("[%8.2f s] start: steps 1-%d with %s sub-iterations (at most %d, CFL %.4g), then %s "
+            "(CFL %.4g)\n",
+            elapsed(), time.start.steps, name(time.start.pseudo_time_solver).c_str(),
+            time.start.max_subiterations, time.start.cfl,
+            name(case_.flow.pseudo_time_solver).c_str(), time.cfl);
 
     observers_.push_back([this](const StepReport& r) { record(r); });
     observers_.push_back([this](const StepReport& r) { log_progress(r); });

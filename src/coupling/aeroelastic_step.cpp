@@ -31,7 +31,7 @@ AeroelasticStep::AeroelasticStep(const Communicator& communicator, FlowSolver& f
                                  AeroelasticSettings settings)
     : communicator_(communicator), flow_(flow), time_(time), dt_(time.time_step_s), motion_(motion),
       rigid_(std::move(rigid)), modal_(modal), structure_(structure),
-      settings_(std::move(settings)) {
+      settings_(std::move(settings)), pseudo_time_solver_(flow.settings().pseudo_time_solver) {
     if ((modal_ == nullptr) != (structure_ == nullptr))
         throw Error("aeroelastic step: the modal interface and the structure go together");
     if (structure_ && !motion_) throw Error("aeroelastic step: a structure needs mesh motion");
@@ -139,18 +139,24 @@ StepReport AeroelasticStep::advance() {
         report.seconds_coupling += seconds_since(begin);
         return stopped_on_forces = settled;
     };
+    // The start phase's sub-iterations (time.start) for steps 1 .. start.steps.
+    const bool starting = step_ < time_.start.steps;
+    flow_.set_pseudo_time_solver(starting ? time_.start.pseudo_time_solver : pseudo_time_solver_);
+    const double cfl = starting ? time_.start.cfl : time_.cfl;
+    const int max_subiterations =
+        starting ? time_.start.max_subiterations : time_.max_subiterations;
     ResidualReport residual;
     int sub = 0;
-    for (; sub <= time_.max_subiterations; ++sub) {
+    for (; sub <= max_subiterations; ++sub) {
         // After the last sub-iteration only the residual is measured.
-        const bool last = sub == time_.max_subiterations;
-        residual = flow_.iterate(time_.cfl, last ? 1e300 : target,
+        const bool last = sub == max_subiterations;
+        residual = flow_.iterate(cfl, last ? 1e300 : target,
                                  modal_ && !last ? forces_settled : std::function<bool()>{});
         report.residual_evaluations += residual.residual_evaluations;
         if (residual.converged) break;
     }
     flow_.end_physical_step();
-    report.subiterations = std::min(sub, time_.max_subiterations);
+    report.subiterations = std::min(sub, max_subiterations);
     report.residual_drop_orders = -std::log10(residual.relative);
     report.force_converged = stopped_on_forces;
     report.seconds_flow = seconds_since(start) - (report.seconds_coupling - coupling_before);
@@ -178,6 +184,9 @@ ComponentStates AeroelasticStep::save() const {
     motion.put("generalized_forces", to_vector(forces_));
     states["motion"] = motion;
     states["structure"] = structure_->save();
+    // The morphs are the same all run long; saved so that a restart need not select again.
+    if (motion_ && motion_->modal_field_count() > 0)
+        states["modal_morph"] = motion_->save_modal_morph();
     return states;
 }
 

@@ -79,6 +79,7 @@ class AeroelasticStep {
     const ModalInterface* modal_;
     StructureParticipant* structure_;
     AeroelasticSettings settings_;
+    PseudoTimeSolver pseudo_time_solver_; // the case's, after time.start's steps
     long long step_ = 0;
     double mesh_time_ = 0.0;                       // the time the mesh nodes are at
     Eigen::VectorXd forces_;                       // Q_n

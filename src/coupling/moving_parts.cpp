@@ -30,7 +30,8 @@ double wall_extent(const Communicator& communicator, const Mesh& mesh, const std
 } // namespace
 
 MovingParts make_moving_parts(const Communicator& communicator, DistributedMesh& mesh,
-                              const FlowCase& flow, const CoupledCase* coupled) {
+                              const FlowCase& flow, const CoupledCase* coupled,
+                              const ComponentState* saved_morph) {
     MovingParts parts;
     if (flow.motion.type == "spin") parts.rigid = constant_spin(flow.motion.spin_rate_rad_per_s);
     if (!coupled && flow.motion.type == "none") return parts;
@@ -50,7 +51,8 @@ MovingParts make_moving_parts(const Communicator& communicator, DistributedMesh&
     parts.modal =
         std::make_unique<ModalInterface>(communicator, mesh.mesh, *coupled->structure.shapes,
                                          a.modes, a.wall_marker, parts.motion->wall_nodes());
-    parts.selections = parts.motion->set_modal_fields(parts.modal->node_shapes());
+    parts.selections = parts.motion->set_modal_fields(parts.modal->node_shapes(), saved_morph);
+    parts.morph_restored = parts.motion->modal_morph_restored();
     parts.seconds_morph =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
 

@@ -22,11 +22,14 @@ struct MovingParts {
     std::unique_ptr<StructureParticipant> structure; // coupled cases only
     std::vector<SelectionReport> selections;         // the RBF morph of each mode
     double support_radius_m = 0.0;
-    double seconds_morph = 0.0; // the time of the modal morphs
+    double seconds_morph = 0.0;  // the time of the modal morphs
+    bool morph_restored = false; // the morphs came from saved_morph, no selection
 };
 
-// coupled: null for a run without a structure. Collective.
+// coupled: null for a run without a structure. saved_morph: a checkpoint's "modal_morph"
+// component (MeshMotion::save_modal_morph), used when it fits this case. Collective.
 MovingParts make_moving_parts(const Communicator& communicator, DistributedMesh& mesh,
-                              const FlowCase& flow, const CoupledCase* coupled);
+                              const FlowCase& flow, const CoupledCase* coupled,
+                              const ComponentState* saved_morph = nullptr);
 
 } // namespace spinflex

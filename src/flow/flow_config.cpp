@@ -88,6 +88,27 @@ void set_speed_index(FlowCase& c, double speed_index) {
     set_freestream(c, c.flutter_freestream.pressure_Pa);
 }
 
+namespace {
+// time.start: the first steps' sub-iterations; what it leaves out is the run's.
+void read_start_subiterations(const ConfigSection& start, TimeSettings& t) {
+    start.allow_only({"steps", "pseudo_time_solver", "cfl", "max_subiterations"});
+    StartSubiterations& s = t.start;
+    s.steps = start.required_count("steps", 1);
+    try {
+        s.pseudo_time_solver =
+            pseudo_time_solver_from_name(start.text("pseudo_time_solver", "lu_sgs"));
+    } catch (const Error& error) {
+        start.fail("pseudo_time_solver", error.what());
+    }
+    if (s.pseudo_time_solver == PseudoTimeSolver::lu_sgs_then_newton_krylov)
+        start.fail("pseudo_time_solver", "lu_sgs_then_newton_krylov is for steady runs (use "
+                                         "lu_sgs or newton_krylov)");
+    s.cfl = start.number("cfl", t.cfl);
+    positive(start, "cfl", s.cfl, "dimensionless");
+    s.max_subiterations = start.count("max_subiterations", t.max_subiterations, 1);
+}
+} // namespace
+
 FlowCase read_flow_case(const ConfigSection& root) {
     FlowCase result;
     FlowSettings& flow = result.flow;
@@ -238,7 +259,7 @@ FlowCase read_flow_case(const ConfigSection& root) {
     time.allow_only({"mode", "cfl", "cfl_start", "cfl_ramp_iterations", "cfl_adaptation", "cfl_min",
                      "cfl_max", "cfl_growth", "cfl_cut", "max_iterations", "residual_drop_orders",
                      "time_step", "steps", "max_subiterations", "subiteration_drop_orders",
-                     "max_unconverged_steps", "unconverged_below_orders"});
+                     "max_unconverged_steps", "unconverged_below_orders", "start"});
     TimeSettings& t = result.time;
     const std::string mode = time.text("mode");
     if (mode != "steady" && mode != "unsteady") time.fail("mode", "must be steady or unsteady");
@@ -271,6 +292,9 @@ FlowCase read_flow_case(const ConfigSection& root) {
             time.number("unconverged_below_orders", t.unconverged_below_orders);
         positive(time, "unconverged_below_orders", t.unconverged_below_orders,
                  "orders of magnitude");
+        if (time.has("start")) read_start_subiterations(time.section("start"), t);
+    } else if (time.has("start")) {
+        time.fail("start", "is for unsteady runs (the sub-iterations of the first steps)");
     }
 
     if (root.has("motion")) {

@@ -15,7 +15,8 @@
 //                cfl_adaptation: none | residual, cfl_min, cfl_max, cfl_growth, cfl_cut,
 //                max_iterations, residual_drop_orders,                      (steady)
 //                time_step, steps, max_subiterations, subiteration_drop_orders,
-//                max_unconverged_steps, unconverged_below_orders}          (unsteady)
+//                max_unconverged_steps, unconverged_below_orders,           (unsteady)
+//                start: {steps, pseudo_time_solver, cfl, max_subiterations}}
 //   motion:     {type: none | spin, spin_rate, centre_of_mass}               (prescribed)
 //   forces:     {marker, reference_point, reference_area, reference_length}
 // Angles are given in degrees in the file and converted to radians here.
@@ -29,6 +30,17 @@
 #include <string>
 
 namespace spinflex {
+
+// Unsteady: the sub-iterations of the first steps when they differ from the rest's
+// (time.start): an impulsive start (the paper's missile: the steady flow on the mesh
+// bent to eta_1 = 1) that stalls Newton-Krylov on the medium mesh is taken by LU-SGS,
+// the steps after it by Newton-Krylov, more accurate per unit of work once past it.
+struct StartSubiterations {
+    int steps = 0; // the steps 1 .. steps use these settings (0: no start phase)
+    PseudoTimeSolver pseudo_time_solver = PseudoTimeSolver::lu_sgs;
+    double cfl = 10.0;
+    int max_subiterations = 20;
+};
 
 struct TimeSettings {
     bool unsteady = false;
@@ -46,6 +58,7 @@ struct TimeSettings {
     // 2899 and, still running, diverged within 17 steps to a mesh turned inside out.
     int max_unconverged_steps = 5;
     double unconverged_below_orders = 1.0;
+    StartSubiterations start;
 };
 
 // The case's one rigid motion: it moves the mesh and gives omega(t) to the structure.

@@ -35,6 +35,7 @@ namespace spinflex {
 // orders in 13 Newton steps at an adaptive CFL up to 1000, where LU-SGS takes 240).
 enum class PseudoTimeSolver { lu_sgs, newton_krylov, lu_sgs_then_newton_krylov };
 PseudoTimeSolver pseudo_time_solver_from_name(const std::string& name);
+std::string name(PseudoTimeSolver solver); // the config name
 
 struct FlowSettings {
     GasModel gas;
@@ -132,6 +133,8 @@ class FlowSolver {
     const std::vector<double>& state() const { return state_; }
     const Mesh& mesh() const { return distributed_.mesh; }
     const FlowSettings& settings() const { return settings_; }
+    // The pseudo-time solver of the next iterations (an unsteady run's start phase).
+    void set_pseudo_time_solver(PseudoTimeSolver solver) { settings_.pseudo_time_solver = solver; }
 
     // One pseudo-time iteration (steady, or a sub-iteration of the current physical
     // step): LU-SGS or a Newton-Krylov step. Returns the residual of the state it started

@@ -22,6 +22,18 @@ PseudoTimeSolver pseudo_time_solver_from_name(const std::string& name) {
                 "' (valid: lu_sgs, newton_krylov, lu_sgs_then_newton_krylov)");
 }
 
+std::string name(PseudoTimeSolver solver) {
+    switch (solver) {
+    case PseudoTimeSolver::lu_sgs:
+        return "lu_sgs";
+    case PseudoTimeSolver::newton_krylov:
+        return "newton_krylov";
+    case PseudoTimeSolver::lu_sgs_then_newton_krylov:
+        return "lu_sgs_then_newton_krylov";
+    }
+    return "?";
+}
+
 namespace {
 // Scales of the unknowns (dU_k / s_k) and, over the cell volume, of the equations
 // (R_k / (V s_k)): the free-stream density, momentum rho (|V| + c) and energy rho (|V| + c)^2.

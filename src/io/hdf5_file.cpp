@@ -193,19 +193,27 @@ void select_block(hid_t space, std::size_t first, std::size_t count, std::size_t
 }
 } // namespace
 
+hid_t Hdf5File::create_dataset(const std::string& name, hid_t type, hid_t space) const {
+    Hdf5Handle list(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+    H5Pset_create_intermediate_group(list.get(), 1);
+    const hid_t set =
+        H5Dcreate2(id(), name.c_str(), type, space, list.get(), H5P_DEFAULT, H5P_DEFAULT);
+    if (set < 0) fail("cannot create dataset " + name);
+    return set;
+}
+
 template <class T>
 void Hdf5File::write_rows(const std::string& name, std::size_t global_rows, std::size_t columns,
                           std::span<const std::int64_t> rows, std::span<const T> data) const {
     guarded([&] {
-        Hdf5Handle list(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
-        H5Pset_create_intermediate_group(list.get(), 1);
         Hdf5Handle space = dataspace(global_rows, columns);
-        Hdf5Handle set(H5Dcreate2(id(), name.c_str(), native_type<T>(), space.get(), list.get(),
-                                  H5P_DEFAULT, H5P_DEFAULT),
-                       H5Dclose);
-        if (set.get() < 0) fail("cannot create dataset " + name);
+        Hdf5Handle set(create_dataset(name, native_type<T>(), space.get()), H5Dclose);
         if (parallel_) {
-            write_rows_in_blocks(name, set.get(), space.get(), global_rows, columns, rows, data);
+            write_rows_in_blocks<T>(name, set.get(), space.get(), global_rows, columns,
+                                    [&](auto&& f) {
+                                        for (std::size_t i = 0; i < rows.size(); ++i)
+                                            f(std::size_t(rows[i]), data.data() + i * columns);
+                                    });
             return;
         }
         const std::vector<std::size_t> order = ascending_order(rows);
@@ -227,44 +235,82 @@ void Hdf5File::write_rows(const std::string& name, std::size_t global_rows, std:
     });
 }
 
-// A parallel file: rank r writes the contiguous block of rows [r B, (r + 1) B), B = ceil(N /
-// P), after an all-to-all that sends every row to the rank of its block. One hyperslab per
-// rank instead of a point selection of every value: HDF5 turns the points into an MPI type
-// of one entry each (the fine missile's 1.1 M-cell checkpoint and solution took 18 s; the
-// disk takes 150 MB in under a second). Rows nobody writes are zero.
 template <class T>
+void Hdf5File::write_row_runs(const std::string& name, std::size_t global_rows,
+                              std::span<const std::int64_t> starts,
+                              std::span<const std::int64_t> offsets,
+                              std::span<const T> values) const {
+    if (!parallel_) { // a serial file: one row number per value
+        std::vector<std::int64_t> rows(values.size());
+        for (std::size_t i = 0; i < starts.size(); ++i)
+            for (std::int64_t k = offsets[i]; k < offsets[i + 1]; ++k)
+                rows[std::size_t(k)] = starts[i] + (k - offsets[i]);
+        write_rows<T>(name, global_rows, 1, rows, values);
+        return;
+    }
+    guarded([&] {
+        Hdf5Handle space = dataspace(global_rows, 1);
+        Hdf5Handle set(create_dataset(name, native_type<T>(), space.get()), H5Dclose);
+        write_rows_in_blocks<T>(name, set.get(), space.get(), global_rows, 1, [&](auto&& f) {
+            for (std::size_t i = 0; i < starts.size(); ++i)
+                for (std::int64_t k = offsets[i]; k < offsets[i + 1]; ++k)
+                    f(std::size_t(starts[i] + (k - offsets[i])), values.data() + k);
+        });
+    });
+}
+
+// A parallel file: in each pass (a range of rows, the same on every rank) rank r writes
+// the contiguous block of rows [r B, (r + 1) B) of the range, B = ceil(range / P), after an
+// all-to-all that sends every row to the rank of its block. One hyperslab per rank instead
+// of a point selection of every value: HDF5 turns the points into an MPI type of one entry
+// each (the fine missile's 1.1 M-cell checkpoint and solution took 18 s; the disk takes
+// 150 MB in under a second). Rows nobody writes are zero. A pass whose write fails on a
+// rank still runs the later passes' collectives there; it fails after the last.
+template <class T, class Rows>
 void Hdf5File::write_rows_in_blocks(const std::string& name, hid_t set, hid_t space,
                                     std::size_t global_rows, std::size_t columns,
-                                    std::span<const std::int64_t> rows,
-                                    std::span<const T> data) const {
+                                    const Rows& visit) const {
     const Communicator world = Communicator::world();
     const std::size_t ranks = std::size_t(world.size());
-    const std::size_t block = std::max<std::size_t>(1, (global_rows + ranks - 1) / ranks);
-    std::vector<std::vector<std::int64_t>> send_rows(ranks);
-    std::vector<std::vector<T>> send_data(ranks);
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-        const std::size_t to = std::min(std::size_t(rows[i]) / block, ranks - 1);
-        send_rows[to].push_back(rows[i]);
-        send_data[to].insert(send_data[to].end(), data.begin() + std::ptrdiff_t(i * columns),
-                             data.begin() + std::ptrdiff_t((i + 1) * columns));
+    const std::size_t budget = values_per_pass_ * ranks; // values of all ranks per pass
+    const std::size_t passes =
+        std::max<std::size_t>(1, (global_rows * columns + budget - 1) / budget);
+    const std::size_t pass_rows = (global_rows + passes - 1) / passes;
+    bool written = true;
+    for (std::size_t pass = 0; pass < passes; ++pass) {
+        const std::size_t low = std::min(global_rows, pass * pass_rows);
+        const std::size_t high = std::min(global_rows, low + pass_rows);
+        const std::size_t block = std::max<std::size_t>(1, (high - low + ranks - 1) / ranks);
+        std::vector<std::vector<std::int64_t>> send_rows(ranks);
+        std::vector<std::vector<T>> send_data(ranks);
+        visit([&](std::size_t row, const T* values) {
+            if (row < low || row >= high) return;
+            const std::size_t to = std::min((row - low) / block, ranks - 1);
+            send_rows[to].push_back(std::int64_t(row));
+            send_data[to].insert(send_data[to].end(), values, values + columns);
+        });
+        const auto received_rows = world.all_to_all(send_rows);
+        send_rows.clear();
+        const auto received_data = world.all_to_all(send_data);
+        send_data.clear();
+        const std::size_t first = std::min(high, low + std::size_t(world.rank()) * block);
+        const std::size_t count = std::min(high, first + block) - first;
+        std::vector<T> buffer(count * columns, T(0));
+        for (std::size_t r = 0; r < ranks; ++r)
+            for (std::size_t i = 0; i < received_rows[r].size(); ++i)
+                std::copy_n(
+                    received_data[r].begin() + std::ptrdiff_t(i * columns), columns,
+                    buffer.begin() +
+                        std::ptrdiff_t((std::size_t(received_rows[r][i]) - first) * columns));
+        select_block(space, first, count, columns);
+        const hsize_t values = count * columns;
+        Hdf5Handle memory(H5Screate_simple(1, &values, nullptr), H5Sclose);
+        if (count == 0) H5Sselect_none(memory.get());
+        Hdf5Handle transfer(collective_transfer(), H5Pclose);
+        if (H5Dwrite(set, native_type<T>(), memory.get(), space, transfer.get(), buffer.data()) < 0)
+            written = false;
     }
-    const auto received_rows = world.all_to_all(send_rows);
-    const auto received_data = world.all_to_all(send_data);
-    const std::size_t first = std::min(global_rows, std::size_t(world.rank()) * block);
-    const std::size_t count = std::min(global_rows, first + block) - first;
-    std::vector<T> buffer(count * columns, T(0));
-    for (std::size_t r = 0; r < ranks; ++r)
-        for (std::size_t i = 0; i < received_rows[r].size(); ++i)
-            std::copy_n(received_data[r].begin() + std::ptrdiff_t(i * columns), columns,
-                        buffer.begin() +
-                            std::ptrdiff_t((std::size_t(received_rows[r][i]) - first) * columns));
-    select_block(space, first, count, columns);
-    const hsize_t values = count * columns;
-    Hdf5Handle memory(H5Screate_simple(1, &values, nullptr), H5Sclose);
-    if (count == 0) H5Sselect_none(memory.get());
-    Hdf5Handle transfer(collective_transfer(), H5Pclose);
-    if (H5Dwrite(set, native_type<T>(), memory.get(), space, transfer.get(), buffer.data()) < 0)
-        fail("cannot write dataset " + name);
+    if (!written) fail("cannot write dataset " + name);
 }
 
 template <class T>
@@ -439,9 +485,9 @@ std::vector<std::string> Hdf5File::read_strings(const std::string& name) const {
     template void Hdf5File::write_rows<T>(const std::string&, std::size_t, std::size_t,            \
                                           std::span<const std::int64_t>, std::span<const T>)       \
         const;                                                                                     \
-    template void Hdf5File::write_rows_in_blocks<T>(const std::string&, hid_t, hid_t, std::size_t, \
-                                                    std::size_t, std::span<const std::int64_t>,    \
-                                                    std::span<const T>) const;                     \
+    template void Hdf5File::write_row_runs<T>(                                                     \
+        const std::string&, std::size_t, std::span<const std::int64_t>,                            \
+        std::span<const std::int64_t>, std::span<const T>) const;                                  \
     template std::vector<T> Hdf5File::read_rows<T>(const std::string&,                             \
                                                    std::span<const std::int64_t>) const;
 SPINFLEX_INSTANTIATE(double)

@@ -7,6 +7,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -62,7 +63,10 @@ class Hdf5File {
     std::vector<std::size_t> shape(const std::string& name) const;
 
     // Collective (parallel file): dataset of global_rows x columns; this rank writes the
-    // rows listed in `rows` (global positions) with `data` (rows.size() x columns).
+    // rows listed in `rows` (global positions) with `data` (rows.size() x columns). In
+    // passes of at most values_per_pass() values per rank, which bounds the write's
+    // buffers (five copies of a pass's values: what the all-to-all that sends each row to
+    // its writer needs).
     template <class T>
     void write_rows(const std::string& name, std::size_t global_rows, std::size_t columns,
                     std::span<const std::int64_t> rows, std::span<const T> data) const;
@@ -86,15 +90,29 @@ class Hdf5File {
     void write_strings(const std::string& name, const std::vector<std::string>& values) const;
     std::vector<std::string> read_strings(const std::string& name) const;
 
+    // Collective (parallel file): a 1-column dataset of global_rows; this rank writes runs
+    // of consecutive rows, run i from row starts[i] with values[offsets[i] .. offsets[i +
+    // 1]) (a mixed topology's records, without a row number per value).
+    template <class T>
+    void write_row_runs(const std::string& name, std::size_t global_rows,
+                        std::span<const std::int64_t> starts, std::span<const std::int64_t> offsets,
+                        std::span<const T> values) const;
+    std::size_t values_per_pass() const { return values_per_pass_; }
+    void set_values_per_pass(std::size_t values) {
+        values_per_pass_ = std::max<std::size_t>(1, values);
+    }
+
     // A collective write's guard (collective_write.hpp): every writing call below runs as
     // one of its steps, so a failure on one rank stops all ranks at the same call.
     void set_guard(CollectiveWrite* guard) { guard_ = guard; }
 
   private:
-    template <class T>
+    // visit(f) calls f(row, values) for each row this rank writes (`columns` values each).
+    template <class T, class Rows>
     void write_rows_in_blocks(const std::string& name, hid_t set, hid_t space,
                               std::size_t global_rows, std::size_t columns,
-                              std::span<const std::int64_t> rows, std::span<const T> data) const;
+                              const Rows& visit) const;
+    hid_t create_dataset(const std::string& name, hid_t type, hid_t space) const;
     template <class F> void guarded(F&& write) const {
         if (guard_)
             guard_->step(write);
@@ -106,6 +124,10 @@ class Hdf5File {
     bool parallel_ = false;
     Hdf5Handle file_;
     CollectiveWrite* guard_ = nullptr;
+    // 2^18 values (2 MB of doubles) per rank and pass: the 1.1 M-cell missile's solution
+    // fields in 11 passes on 2 ranks, a few MPI calls more against 140 MB less at the peak
+    // (peak 1311 -> 1147-1169 MB per rank; 2^20: 1174-1184 MB; scripts/bench-setup.sh).
+    std::size_t values_per_pass_ = std::size_t(1) << 18;
 };
 
 } // namespace spinflex

@@ -41,7 +41,8 @@ struct TopologyRecords {
     int length(std::size_t i) const { return int(offsets[i + 1] - offsets[i]); }
 };
 
-// Writes one mixed topology: [code, global node ids...] per record at its global place.
+// Writes one mixed topology: [code, global node ids...] per record at its global place
+// (each record a run of consecutive rows: no row number per value).
 inline long long write_topology(const Communicator& communicator, const Hdf5File& file,
                                 const std::string& name, long long global_count,
                                 std::span<const std::int64_t> ids, const TopologyRecords& records) {
@@ -49,14 +50,11 @@ inline long long write_topology(const Communicator& communicator, const Hdf5File
     for (std::size_t i = 0; i < records.size(); ++i)
         lengths[i] = records.length(i);
     const auto offsets = global_offsets(communicator, global_count, ids, lengths);
-    std::vector<std::int64_t> positions(records.values.size());
-    for (std::size_t i = 0; i < records.size(); ++i) {
-        const auto start = std::int64_t(offsets[std::size_t(ids[i])]);
-        for (int k = 0; k < lengths[i]; ++k)
-            positions[std::size_t(records.offsets[i]) + k] = start + k;
-    }
+    std::vector<std::int64_t> starts(records.size());
+    for (std::size_t i = 0; i < records.size(); ++i)
+        starts[i] = std::int64_t(offsets[std::size_t(ids[i])]);
     const auto total = std::size_t(offsets.back());
-    file.write_rows<std::int64_t>(name, total, 1, positions, records.values);
+    file.write_row_runs<std::int64_t>(name, total, starts, records.offsets, records.values);
     return static_cast<long long>(total);
 }
 

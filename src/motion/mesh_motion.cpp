@@ -1,5 +1,6 @@
 #include "motion/mesh_motion.hpp"
 
+#include "core/fnv_hash.hpp"
 #include "mesh/quality.hpp"
 
 #include <algorithm>
@@ -55,6 +56,44 @@ double smoothstep(double t) {
 
 double smooth_blend_factor(double distance, double inner, double outer) {
     return 1.0 - smoothstep((distance - inner) / (outer - inner));
+}
+
+// What the modal morphs are solved from, hashed: the gathered wall displacement of each
+// mode and every RBF setting. Two doubles (32-bit halves, exact in a double).
+std::vector<double> morph_fingerprint(const std::vector<std::vector<Vec3>>& walls,
+                                      const RbfSettings& rbf) {
+    Fnv hash;
+    hash.add(std::uint64_t(walls.size()));
+    for (const std::vector<Vec3>& wall : walls) {
+        hash.add(std::uint64_t(wall.size()));
+        for (const Vec3& d : wall)
+            hash.add(d);
+    }
+    hash.add(std::uint64_t(rbf.basis)), hash.add(rbf.support_radius_m), hash.add(rbf.tolerance);
+    hash.add(std::uint64_t(rbf.double_edge)), hash.add(std::uint64_t(rbf.max_levels));
+    hash.add(rbf.level_radius_factor), hash.add(std::uint64_t(rbf.stall_window));
+    hash.add(rbf.stall_ratio), hash.add(std::uint64_t(rbf.max_support_points));
+    hash.add(std::uint64_t(rbf.batch)), hash.add(rbf.batch_separation);
+    return {double(hash.h >> 32), double(hash.h & 0xffffffffu)};
+}
+
+// The saved solutions when the saved fingerprint is `key` and every mode is there.
+bool restore_solutions(const ComponentState& saved, const std::vector<double>& key,
+                       std::vector<RbfSolution>& solutions) {
+    const auto fingerprint = saved.values.find("fingerprint");
+    if (fingerprint == saved.values.end() || fingerprint->second != key) return false;
+    std::vector<RbfSolution> restored(solutions.size());
+    for (std::size_t j = 0; j < solutions.size(); ++j) {
+        const auto values = saved.values.find("mode_" + std::to_string(j + 1));
+        const auto selection = saved.values.find("selection_" + std::to_string(j + 1));
+        if (values == saved.values.end() || selection == saved.values.end() ||
+            selection->second.size() != 4)
+            return false;
+        const std::vector<double>& s = selection->second;
+        restored[j] = {values->second, {int(s[0]), int(s[1]), int(s[2]), s[3]}};
+    }
+    solutions = std::move(restored);
+    return true;
 }
 
 } // namespace
@@ -232,7 +271,8 @@ MotionReport MeshMotion::update(double time, std::span<const Vec3> wall_displace
 }
 
 std::vector<SelectionReport>
-MeshMotion::set_modal_fields(const std::vector<std::vector<Vec3>>& wall_shapes) {
+MeshMotion::set_modal_fields(const std::vector<std::vector<Vec3>>& wall_shapes,
+                             const ComponentState* saved) {
     // One greedy selection per mode (a support set selected for one mode shape leaves 1e-2
     // errors on the others, measured on the missile, so none is shared). The modes are
     // dealt out to the ranks: rank r selects modes r, r + P, ... and broadcasts each
@@ -246,27 +286,48 @@ MeshMotion::set_modal_fields(const std::vector<std::vector<Vec3>>& wall_shapes) 
                         " wall nodes");
         walls.push_back(gather_wall_displacements(shape));
     }
-    std::vector<SelectionReport> reports(modes);
+    morph_key_ = morph_fingerprint(walls, settings_.rbf);
+    modal_solutions_.assign(modes, {});
     modal_fields_.assign(modes, {});
-    for (int round = 0; round < modes; round += ranks) {
+    // Every rank holds the same saved state and the same walls; agreed all the same, as
+    // the selections below are collective.
+    const bool restored = saved && restore_solutions(*saved, morph_key_, modal_solutions_);
+    morph_restored_ = communicator_.max(restored ? 0.0 : 1.0) == 0.0;
+    for (int round = 0; round < modes && !morph_restored_; round += ranks) {
         RbfSolution mine;
         const int own = round + communicator_.rank();
         if (own < modes) mine = rbf_->solution(rbf_->select(walls[own]));
         for (int owner = 0; owner < ranks && round + owner < modes; ++owner) {
-            const int j = round + owner;
-            std::vector<double> values =
-                owner == communicator_.rank() ? mine.values : std::vector<double>{};
+            RbfSolution& solution = modal_solutions_[round + owner];
+            if (owner == communicator_.rank()) solution = mine;
             std::vector<double> report = {double(mine.report.iterations),
                                           double(mine.report.support_points),
                                           double(mine.report.levels), mine.report.max_error};
-            communicator_.broadcast(values, owner);
+            communicator_.broadcast(solution.values, owner);
             communicator_.broadcast(report, owner);
-            reports[j] = {int(report[0]), int(report[1]), int(report[2]), report[3]};
-            rbf_->set_solution({values, reports[j]});
-            modal_fields_[j] = volume_displacements(walls[j]);
+            solution.report = {int(report[0]), int(report[1]), int(report[2]), report[3]};
         }
     }
+    std::vector<SelectionReport> reports(modes);
+    for (int j = 0; j < modes; ++j) {
+        rbf_->set_solution(modal_solutions_[j]);
+        modal_fields_[j] = volume_displacements(walls[j]);
+        reports[j] = modal_solutions_[j].report;
+    }
     return reports;
+}
+
+ComponentState MeshMotion::save_modal_morph() const {
+    ComponentState state;
+    state.put("fingerprint", morph_key_);
+    for (std::size_t j = 0; j < modal_solutions_.size(); ++j) {
+        const RbfSolution& solution = modal_solutions_[j];
+        state.put("mode_" + std::to_string(j + 1), solution.values);
+        state.put("selection_" + std::to_string(j + 1),
+                  {double(solution.report.iterations), double(solution.report.support_points),
+                   double(solution.report.levels), solution.report.max_error});
+    }
+    return state;
 }
 
 MotionReport MeshMotion::update_modal(double time, std::span<const double> eta) {

@@ -9,7 +9,9 @@
 // re-selected when the error grows), or, for a modal structure, whose wall displacement
 // is linear in the modal coordinates, the wall shape of each mode once
 // (set_modal_fields: one RBF morph per mode, D_j at every node) and then eta at every
-// update: d = sum_j eta_j D_j, exact, no selection in the time loop.
+// update: d = sum_j eta_j D_j, exact, no selection in the time loop. The morphs (each
+// mode's RBF solution) can be saved and given back to set_modal_fields on a restart,
+// which then skips the selections (on the paper-size missile minutes of each start).
 // with d exact on the wall nodes, RBF-interpolated and blended smoothly to zero between
 // blend_inner and blend_outer (distance to the wall) and towards the static boundaries
 // (smoothstep of d_static / (d_wall + d_static)) in the volume, zero on static
@@ -22,6 +24,7 @@
 #pragma once
 
 #include "core/error.hpp"
+#include "io/component_state.hpp"
 #include "motion/rbf_interpolation.hpp"
 #include "motion/rigid_motion.hpp"
 #include "partition/distributed_mesh.hpp"
@@ -80,8 +83,15 @@ class MeshMotion {
     // Modal motion: the body-frame displacement of every wall node (wall_nodes() order)
     // per unit modal coordinate, one vector per mode; morphs each into the volume once.
     // Collective. Returns the selection of each mode.
-    std::vector<SelectionReport>
-    set_modal_fields(const std::vector<std::vector<Vec3>>& wall_shapes);
+    // saved: a save_modal_morph() of an earlier run; used (no selection, the same fields
+    // bit for bit) when it was made from the same wall shapes with the same RBF settings,
+    // ignored otherwise (modal_morph_restored() tells which).
+    std::vector<SelectionReport> set_modal_fields(const std::vector<std::vector<Vec3>>& wall_shapes,
+                                                  const ComponentState* saved = nullptr);
+    // Each mode's RBF solution and selection, with the fingerprint of what they were
+    // solved from (the gathered wall shapes and the RBF settings). Same on every rank.
+    ComponentState save_modal_morph() const;
+    bool modal_morph_restored() const { return morph_restored_; }
     // Moves the mesh to time t with d = sum_j eta_j D_j (after set_modal_fields). Collective.
     MotionReport update_modal(double time_s, std::span<const double> eta);
     int modal_field_count() const { return int(modal_fields_.size()); }
@@ -121,6 +131,9 @@ class MeshMotion {
     std::unique_ptr<RbfInterpolation> rbf_;
     std::vector<Vec3> displacements_, previous_displacements_, velocities_;
     std::vector<std::vector<Vec3>> modal_fields_; // [mode][local node], body frame, m per unit eta
+    std::vector<RbfSolution> modal_solutions_;    // [mode], what save_modal_morph() keeps
+    std::vector<double> morph_key_;               // the fingerprint of the modal morphs
+    bool morph_restored_ = false;
     double previous_time_ = 0.0;
     bool first_update_ = true;
 };
