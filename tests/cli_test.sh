@@ -310,6 +310,28 @@ check "the start phase, 1 step" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin
 started_case spin_started_second 4 "$work/flow/spin_started_first_checkpoint.h5"
 check "and 3 more after a restart" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_started_second.yaml"
 check "a restart in the start phase continues bit for bit" h5diff "$work/flow/spin_started_checkpoint.h5" "$work/flow/spin_started_second_checkpoint.h5" /fields/state /fields/state
+# A stop within a long step (the wall-time limit; SIGTERM to the ranks): the checkpoint of
+# the steps before it; a restart repeats the step and ends in the same bits.
+started_case spin_started_3 3 "$work/flow/wedge_full_checkpoint.h5"
+check "the start phase and one Newton-Krylov step" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_started_3.yaml"
+started_case spin_long 3 "$work/flow/wedge_full_checkpoint.h5"
+sed -i 's/cfl: 100, max_subiterations: 4,/cfl: 1.0e-6, max_subiterations: 100000,/' "$work/spin_long.yaml" # step 3: minutes
+check "--max-wall-time within a long step stops it (exit 4)" expect_exit 4 "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_long.yaml" --max-wall-time 2
+check_output "with the checkpoint of the step before" "$work/out.txt" "the wall-time limit (--max-wall-time 2 s) is near: stopped in step 3 of 3, which a restart repeats; wrote .*spin_long_checkpoint.h5 .*(step 2, t = 4e-05 s)"
+started_case spin_long_resumed 3 "$work/flow/spin_long_checkpoint.h5"
+check "its restart repeats step 3" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_long_resumed.yaml"
+check "and ends in the same bits as a run straight through" h5diff "$work/flow/spin_started_3_checkpoint.h5" "$work/flow/spin_long_resumed_checkpoint.h5" /fields/state /fields/state
+check "a restart at the last step is refused" expect_exit 1 "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_long_resumed.yaml" --restart "$work/flow/spin_long_resumed_checkpoint.h5"
+check_output "saying that time.steps is the total" "$work/err.txt" "has 3 steps already, time.steps 3 (the total, restarts included): raise it to continue"
+"${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_long.yaml" >"$work/term.txt" 2>&1 &
+job=$!
+for _ in $(seq 300); do grep -q "step *2 " "$work/term.txt" && break; sleep 0.1; done
+sleep 0.3
+pkill -TERM -f "^$spinflex run $work/spin_long.yaml"
+timeout 60 tail --pid=$job -f /dev/null
+wait $job
+report "SIGTERM to the ranks within a long step stops it (exit 4)" $(($? == 4 ? 0 : 1))
+check_output "with the checkpoint of the step before" "$work/term.txt" "SIGTERM received: stopped in step 3 of 3, which a restart repeats"
 flow_case started_steady 10
 sed -i 's/^time: {\(.*\)}$/time: {\1, start: {steps: 2}}/' "$work/started_steady.yaml"
 check "time.start in a steady run is refused" expect_exit 1 "$spinflex" run "$work/started_steady.yaml"

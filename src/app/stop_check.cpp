@@ -44,6 +44,13 @@ StopCheck::StopCheck(const Communicator& world, double max_wall_time_s,
     : world_(world), max_wall_time_s_(max_wall_time_s), job_start_(job_start),
       last_call_(std::chrono::steady_clock::now()) {}
 
+double StopCheck::reserve_s() const {
+    // For the checkpoint and solution still to be written: 5 % of the limit, at least 0.5
+    // s (a loaded machine's scheduling and a small write took 0.16 s after a 3 s limit's
+    // decision), at most 60 s.
+    return std::min(60.0, std::max(0.5, 0.05 * max_wall_time_s_));
+}
+
 std::string StopCheck::should_stop() {
     const auto now = std::chrono::steady_clock::now();
     const double interval = std::chrono::duration<double>(now - last_call_).count();
@@ -52,14 +59,24 @@ std::string StopCheck::should_stop() {
     long long code = received_stop_signal();
     if (max_wall_time_s_ > 0.0) {
         const double elapsed = std::chrono::duration<double>(now - job_start_).count();
-        // The reserve is for the checkpoint and solution still to be written: 5 % of the
-        // limit, at least 0.5 s (a loaded machine's scheduling and a small write took 0.16
-        // s after a 3 s limit's decision), at most 60 s.
-        const double reserve = std::min(60.0, std::max(0.5, 0.05 * max_wall_time_s_));
-        if (elapsed + 2.0 * longest_interval_s_ + reserve > max_wall_time_s_) code = kWallLimitCode;
+        if (elapsed + 2.0 * longest_interval_s_ + reserve_s() > max_wall_time_s_)
+            code = kWallLimitCode;
     }
     // The ranks' clocks and signals differ: the largest code decides for all.
-    code = world_.max(code);
+    return reason(world_.max(code));
+}
+
+std::string StopCheck::should_stop_within_step() const {
+    long long code = received_stop_signal();
+    if (max_wall_time_s_ > 0.0) {
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - job_start_).count();
+        if (elapsed + reserve_s() > max_wall_time_s_) code = kWallLimitCode;
+    }
+    return reason(world_.max(code));
+}
+
+std::string StopCheck::reason(long long code) const {
     if (code == 0) return "";
     if (code == kWallLimitCode) {
         char text[96];

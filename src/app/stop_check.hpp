@@ -26,10 +26,16 @@ class StopCheck {
     // Collective. Empty to go on, else why the run stops ("SIGTERM received", "the wall-time
     // limit of 3600 s is near"). The limit stops a run when the time left is less than twice
     // the longest interval between calls seen so far (an iteration or step and its outputs)
-    // plus a reserve for the final checkpoint and solution: 5 % of the limit, at most 60 s.
+    // plus a reserve for the final checkpoint and solution: 5 % of the limit, at least 0.5
+    // s, at most 60 s.
     std::string should_stop();
+    // Collective, for the sub-iterations of a step: a stop signal, or the limit closer than
+    // the reserve (a step that took far longer than the ones before it).
+    std::string should_stop_within_step() const;
 
   private:
+    double reserve_s() const;
+    std::string reason(long long code) const;
     const Communicator& world_;
     double max_wall_time_s_;
     std::chrono::steady_clock::time_point job_start_, last_call_;

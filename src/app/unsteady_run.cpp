@@ -60,6 +60,8 @@ class UnsteadyRun {
     void write_surface(long long step);
     FrameCoefficients frame_coefficients();
     int stop_early(const std::string& reason);
+    // A stop signal or the wall-time limit within a step: the checkpoint of the steps before.
+    int stop_in_step(const std::string& reason, const ComponentStates& before);
     [[noreturn]] void fail_in_step(const std::exception& error, bool flow_diverged,
                                    const ComponentStates& before);
 
@@ -181,6 +183,10 @@ void UnsteadyRun::start_or_resume() {
                       dt, time.time_step_s);
         throw CollectiveError(path + message);
     }
+    if (info.step >= time.steps)
+        throw CollectiveError(path + " has " + std::to_string(info.step) +
+                              " steps already, time.steps " + std::to_string(time.steps) +
+                              " (the total, restarts included): raise it to continue");
     if (!fields.count("state_n"))
         throw CollectiveError(path + ": no state_n field (previous time level)");
     if (coupled_ && !components.count("structure"))
@@ -451,6 +457,22 @@ void UnsteadyRun::fail_in_step(const std::exception& error, bool flow_diverged,
                           " too");
 }
 
+int UnsteadyRun::stop_in_step(const std::string& reason, const ComponentStates& before) {
+    // The flow before the step: its previous time levels (as after a divergence).
+    const FileWriteReport checkpoint =
+        write_step_checkpoint(solver_->previous_state(), solver_->older_state(), before);
+    solver_->state() = solver_->previous_state();
+    const FileWriteReport solution =
+        write_fields(world_, mesh_, *solver_, paths_.path(".h5"), step_->time(), paths_.provenance);
+    log("[%8.2f s] %s: stopped in step %lld of %d, which a restart repeats; wrote %s (step "
+        "%lld, t = %.6g s) and %s (continue with spinflex run CASE --restart %s)\n",
+        elapsed(), reason.c_str(), step_->step() + 1, case_.time.steps,
+        describe(checkpoint).c_str(), step_->step(), step_->time(), describe(solution).c_str(),
+        paths_.path("_checkpoint.h5").c_str());
+    log_peak_memory(log, world_, mesh_.mesh);
+    return kStoppedExitCode;
+}
+
 int UnsteadyRun::stop_early(const std::string& reason) {
     const FileWriteReport checkpoint = write_step_checkpoint(
         std::as_const(*solver_).state(), solver_->previous_state(), step_->save());
@@ -515,6 +537,7 @@ int UnsteadyRun::run() {
     });
 
     StopCheck stop_check(world_, paths_.max_wall_time_s, paths_.job_start);
+    step_->interrupt = [&stop_check] { return stop_check.should_stop_within_step(); };
     while (step_->step() < time.steps) {
         if (step_->step() > first_step_)
             if (const std::string reason = stop_check.should_stop(); !reason.empty())
@@ -527,6 +550,8 @@ int UnsteadyRun::run() {
             fail_in_step(error, true, before);
         } catch (const InvalidMeshError& error) {
             fail_in_step(error, false, before);
+        } catch (const StepInterrupted& stop) {
+            return stop_in_step(stop.what(), before);
         }
         for (const auto& observer : observers_)
             observer(report);

@@ -154,6 +154,8 @@ StepReport AeroelasticStep::advance() {
                                  modal_ && !last ? forces_settled : std::function<bool()>{});
         report.residual_evaluations += residual.residual_evaluations;
         if (residual.converged) break;
+        if (interrupt)
+            if (std::string reason = interrupt(); !reason.empty()) throw StepInterrupted(reason);
     }
     flow_.end_physical_step();
     report.subiterations = std::min(sub, max_subiterations);

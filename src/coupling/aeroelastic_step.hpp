@@ -23,6 +23,9 @@
 
 #include <Eigen/Dense>
 
+#include <functional>
+#include <string>
+
 namespace spinflex {
 
 struct StepReport {
@@ -34,6 +37,14 @@ struct StepReport {
     bool force_converged = false; // the sub-iterations stopped on it
     MotionReport motion;
     double seconds_motion = 0.0, seconds_flow = 0.0, seconds_coupling = 0.0;
+};
+
+// A step given up part-way (interrupt said so): the flow's previous time levels
+// (flow.previous_state(), older_state()) and the components saved before the step still
+// make the checkpoint of the steps completed.
+class StepInterrupted : public Error {
+  public:
+    using Error::Error;
 };
 
 class AeroelasticStep {
@@ -56,6 +67,9 @@ class AeroelasticStep {
     // t_n (its quality).
     MotionReport resume(long long step, const ComponentStates& components);
     StepReport advance(); // collective
+    // Asked after every sub-iteration (collective; every rank must answer alike): a
+    // non-empty answer ends the step with StepInterrupted(answer). Empty: never asked.
+    std::function<std::string()> interrupt;
 
     long long step() const { return step_; }
     double time() const { return double(step_) * dt_; }
