@@ -277,8 +277,9 @@ pkill -TERM -f "^$spinflex run $work/spin_term.yaml" # the ranks, as a scheduler
 timeout 60 tail --pid=$job -f /dev/null
 wait $job
 report "SIGTERM to the ranks stops an unsteady run with a checkpoint (exit 4)" $(($? == 4 ? 0 : 1))
-check_output "saying so" "$work/term.txt" "SIGTERM received: stopped after step [0-9]* of 100000"
-stopped=$(sed -n 's/.*stopped after step \([0-9]*\) of.*/\1/p' "$work/term.txt")
+# (between steps: "stopped after step N"; within one: "stopped in step N+1 ... (step N, ...")
+check_output "saying so" "$work/term.txt" "SIGTERM received: stopped \(after\|in\) step [0-9]* of 100000"
+stopped=$(sed -n -e 's/.*stopped after step \([0-9]*\) of.*/\1/p' -e 's/.*stopped in step .*(step \([0-9]*\), t = .*/\1/p' "$work/term.txt")
 spin_case spin_term $((${stopped:-0} + 2)) "$work/flow/wedge_full_checkpoint.h5"
 check "--restart continues it for 2 more steps" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_term.yaml" --restart "$work/flow/spin_term_checkpoint.h5"
 check_output "from the step it stopped at" "$work/out.txt" "restarted from .* at step ${stopped:-none},"
