@@ -1,34 +1,59 @@
 #!/usr/bin/env bash
 # Cost of one coupled physical step in steady LU-SGS iterations of the same mesh and ranks
-# (a ratio, machine-independent), side by side in one invocation: the spinning coupled
-# coarse missile (cases/missile/aeroelastic_spin_coarse.yaml: AUSM+ second order,
-# Newton-Krylov + block ILU, 3 orders per step, 8 modes, eta_1(0) = 1) from the steady
-# flow, STEPS steps (the first 10 are the violent start and are reported apart), as the
-# case file has it and with numerics.subiteration_start: extrapolated; and bench_flow's
-# LU-SGS iteration (AUSM+ second order, limiter active) on the same mesh, 2 ranks.
+# (a ratio, machine-independent), side by side in one invocation, 2 ranks, STEPS steps
+# from the steady flow (the first 10 are the start and are reported apart):
+#   missile (default): cases/missile/aeroelastic_spin_coarse.yaml (AUSM+ second order,
+#     Newton-Krylov + block ILU, 3 orders per step, 8 modes, eta_1(0) = 1, spinning);
+#   --wing: cases/agard445/flutter_coarse.yaml (Roe, V_f = 0.342, 4 modes);
+# each as the case file has it but with numerics.preconditioner_refresh newton_step, then
+# physical_step, then physical_step and subiteration_start: extrapolated, then that and
+# aeroelastic.force_tolerance 1e-4 (Q's change also ends a step); against bench_flow's
+# LU-SGS iteration (second order, limiter active, the case's flux) on the same mesh.
 # Alternated REPEATS times; the best of each is reported.
-#   usage: scripts/bench-step.sh [STEPS (default 30)] [REPEATS (default 2)]
+#   usage: scripts/bench-step.sh [--wing] [STEPS (default 30)] [REPEATS (default 2)]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
+if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
+wing=0
+if [ "${1:-}" = "--wing" ]; then wing=1; shift; fi
 steps=${1:-30}
 repeats=${2:-2}
 [ "$steps" -gt 10 ] || { echo "bench-step.sh: STEPS must exceed 10 (the start transient)" >&2; exit 2; }
 . "$here/scripts/bench-common.sh" bench-step
-steady="$work/steady/missile_steady_coarse_checkpoint.h5"
+if [ "$wing" = 1 ]; then
+  cases="$here/cases/agard445"
+  mesh="$cases/mesh/agard445_coarse.msh"
+  [ -s "$mesh" ] || "$here/scripts/mesh.sh" agard445 coarse "$mesh"
+  work="$work/wing"; mkdir -p "$work"
+  name=agard445; flux=roe; unsteady=flutter_coarse; unsteady_case=agard445_flutter_coarse
+  label="coarse AGARD 445.6 wing"; every='s|fields_every: 40|fields_every: 0|;s|checkpoint_every: 100|checkpoint_every: 0|'
+else
+  name=missile; flux=ausm_plus; unsteady=aeroelastic_spin_coarse; unsteady_case=missile_aeroelastic_spin_coarse
+  label="coarse missile"; every='s|fields_every: 50|fields_every: 0|;s|checkpoint_every: 250|checkpoint_every: 0|'
+fi
+steady="$work/steady/${name}_steady_coarse_checkpoint.h5"
 if [ ! -s "$steady" ]; then
-  sed -e "s|file: mesh/missile_coarse.msh|file: $mesh|" -e "s|directory: .*|directory: $work/steady|" \
+  sed -e "s|file: mesh/${name}_coarse.msh|file: $mesh|" -e "s|directory: .*|directory: $work/steady|" \
       "$cases/steady_coarse.yaml" > "$work/steady.yaml"
   "${mpirun[@]}" "$build/spinflex" run "$work/steady.yaml" | tail -1
 fi
-for variant in case_file extrapolated; do
-  sed -e "s|file: mesh/missile_coarse.msh|file: $mesh|" -e "s|file: structure.yaml|file: $cases/structure.yaml|" \
-      -e "s|file: ../../results/missile_steady_coarse/missile_steady_coarse_checkpoint.h5|file: $steady|" \
-      -e "s|case: missile_aeroelastic_spin_coarse|case: $variant|" -e "s|steps: 5000|steps: $steps|" \
-      -e "s|fields_every: 50|fields_every: 0|" -e "s|checkpoint_every: 250|checkpoint_every: 0|" \
-      -e "s|directory: .*|directory: $work/$variant|" "$cases/aeroelastic_spin_coarse.yaml" > "$work/$variant.yaml"
+variants="newton_step physical_step extrapolated extrapolated_forces"
+for variant in $variants; do
+  sed -e "s|file: mesh/${name}_coarse.msh|file: $mesh|" -e "s|file: structure.yaml|file: $cases/structure.yaml|" \
+      -e "s|file: ../../results/${name}_steady_coarse/${name}_steady_coarse_checkpoint.h5|file: $steady|" \
+      -e "s|case: $unsteady_case|case: $variant|" -e "s|^  steps: [0-9]*|  steps: $steps|" -e "$every" \
+      -e "s|directory: .*|directory: $work/$variant|" "$cases/$unsteady.yaml" > "$work/$variant.yaml"
+  grep -q "^  steps: $steps\b" "$work/$variant.yaml" || { echo "bench-step.sh: could not set the steps in $work/$variant.yaml" >&2; exit 1; }
 done
-sed -i "s|  flux: ausm_plus|  flux: ausm_plus\n  subiteration_start: extrapolated|" "$work/extrapolated.yaml"
+# newton_step / physical_step: the case file with that preconditioner_refresh and nothing else changed
+for refresh in newton_step physical_step; do
+  sed -i -e "/^  preconditioner_refresh:/d" -e "s|^  preconditioner: block_ilu|&\n  preconditioner_refresh: $refresh|" "$work/$refresh.yaml"
+  grep -q "preconditioner_refresh: $refresh" "$work/$refresh.yaml" || { echo "bench-step.sh: no block_ilu preconditioner in $work/$refresh.yaml" >&2; exit 1; }
+done
+sed -i -e "s|  flux: $flux|  flux: $flux\n  subiteration_start: extrapolated|" -e "/^  preconditioner_refresh:/d" \
+    -e "s|^  preconditioner: block_ilu|&\n  preconditioner_refresh: physical_step|" "$work/extrapolated.yaml"
+sed -e "s|^aeroelastic:|&\n  force_tolerance: 1.0e-4|" -e "s|directory: .*|directory: $work/extrapolated_forces|" \
+    -e "s|case: extrapolated|case: extrapolated_forces|" "$work/extrapolated.yaml" > "$work/extrapolated_forces.yaml"
 
 summarise() { # variant -> "s/step_all s/step_after evaluations_all evaluations_after orders_min"
   /usr/bin/python3 - "$work/$1/$1_history.h5" <<'PY'
@@ -44,20 +69,22 @@ print("%.4f %.4f %.2f %.2f %.2f" % (total.mean(), total[10:].mean(), evaluations
 PY
 }
 best() { sort -g | head -1; }
-: > "$work/lusgs.txt"; : > "$work/case_file.txt"; : > "$work/extrapolated.txt"
+: > "$work/lusgs.txt"
+for variant in $variants; do : > "$work/$variant.txt"; done
 for repeat in $(seq "$repeats"); do
-  "${mpirun[@]}" "$build/bench/bench_flow" "$mesh" --flux ausm_plus --order 2 --iterations 40 |
+  "${mpirun[@]}" "$build/bench/bench_flow" "$mesh" --flux "$flux" --order 2 --iterations 40 |
     sed -n 's/.*: \([0-9.e+-]*\) s per iteration.*/\1/p' >> "$work/lusgs.txt"
-  for variant in case_file extrapolated; do
+  for variant in $variants; do
     "${mpirun[@]}" "$build/spinflex" run "$work/$variant.yaml" > "$work/$variant.log"
     summarise "$variant" >> "$work/$variant.txt"
   done
 done
 lusgs=$(best < "$work/lusgs.txt")
-echo "coarse missile (81 478 cells), 2 ranks: one steady LU-SGS iteration $lusgs s (best of $repeats)"
-for variant in case_file extrapolated; do
+cells=$(sed -n "s/.*[( ]\([0-9][0-9]*\) cells.*/\1/p" "$work/newton_step.log" | head -1)
+echo "$label (${cells:-?} cells), 2 ranks: one steady LU-SGS iteration $lusgs s (best of $repeats)"
+for variant in $variants; do
   sort -g "$work/$variant.txt" | head -1 | while read -r all after evaluations_all evaluations_after orders; do
-    printf '%-13s steps 1-%d: %.3f s/step = %.1f LU-SGS iterations (%.1f residual evaluations); steps 11-%d: %.3f s/step = %.1f LU-SGS iterations (%.1f evaluations); least drop %.2f orders\n' \
+    printf '%-20s steps 1-%d: %.3f s/step = %.1f LU-SGS iterations (%.1f residual evaluations); steps 11-%d: %.3f s/step = %.1f LU-SGS iterations (%.1f evaluations); least drop %.2f orders\n' \
       "$variant" "$steps" "$all" "$(awk -v a="$all" -v b="$lusgs" 'BEGIN { print a / b }')" "$evaluations_all" "$steps" "$after" \
       "$(awk -v a="$after" -v b="$lusgs" 'BEGIN { print a / b }')" "$evaluations_after" "$orders"
   done

@@ -480,6 +480,12 @@ check_output "naming the file, line and the valid ones" "$work/err.txt" "bad_flo
 sed -i -e 's/preconditioner: ilu}/subiteration_start: quadratic}/' "$work/bad_flow.yaml"
 check "an unknown sub-iteration start is refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
 check_output "naming the valid ones" "$work/err.txt" "bad_flow.yaml:4: 'numerics.subiteration_start': unknown start 'quadratic' (valid: previous_step, extrapolated)"
+sed -i -e 's/subiteration_start: quadratic}/preconditioner_refresh: every_step}/' "$work/bad_flow.yaml"
+check "an unknown preconditioner refresh is refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
+check_output "naming the valid ones" "$work/err.txt" "bad_flow.yaml:4: 'numerics.preconditioner_refresh': unknown refresh 'every_step' (valid: newton_step, physical_step)"
+sed -i -e 's/preconditioner_refresh: every_step}/preconditioner_refresh: physical_step}/' "$work/bad_flow.yaml"
+check "a refresh of the scalar preconditioner is refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
+check_output "saying what it needs" "$work/err.txt" "'numerics.preconditioner_refresh': physical_step keeps a block Jacobian: it needs preconditioner block_sgs or block_ilu"
 
 
 # Coupled aeroelastic runs on the tiny missile (15 034 cells), from its steady flow.
@@ -511,13 +517,13 @@ sys.exit(0 if err < 1e-12 and np.abs(col('cl')).max() > 0 else 1)"
 # in upstream-first order and eta_1(0) = 1 both rank counts still lose steps 2-6 there:
 # the tiny mesh's violent start is beyond the sub-iterations; the coarse mesh's is not,
 # see the 1-rank spinning start below.)
-coupled_case() { # name steps [restart file]
+coupled_case() { # name steps [restart file] directory [preconditioner_refresh]
   cat > "$work/$1.yaml" <<YAML
 case: $1
 mesh: {file: $meshes/missile_tiny.msh}
 restart: {file: ${3:-$work/coupled/tiny_steady_checkpoint.h5}}
 freestream: {mach: 2.5, pressure: 35600.0, temperature: 236.15, angle_of_attack_deg: 2.07}
-numerics: {flux: ausm_plus, order: 2, pseudo_time_solver: newton_krylov, krylov_iterations: 30, krylov_tolerance: 1.0e-3, preconditioner: block_ilu}
+numerics: {flux: ausm_plus, order: 2, pseudo_time_solver: newton_krylov, krylov_iterations: 30, krylov_tolerance: 1.0e-3, preconditioner: block_ilu${5:+, preconditioner_refresh: $5}}
 boundaries: {wall: slip_wall, farfield: farfield}
 time: {mode: unsteady, time_step: 1.0e-4, steps: $2, cfl: 1000, max_subiterations: 30, subiteration_drop_orders: 9}
 motion: {type: spin, spin_rate: 31.3}
@@ -586,6 +592,17 @@ check "coupled restart: the same history, bit for bit" compare_histories "$work/
 for field in /fields/state /fields/state_n /components/structure/state /components/structure/hlm_rate /components/motion/eta /components/motion/eta_previous /components/modal_morph/mode_1 /components/modal_morph/fingerprint; do
   check "coupled restart: $field bit for bit" h5diff "$work/coupled/two/coupled_2_checkpoint.h5" "$work/coupled/first/coupled_second_checkpoint.h5" $field $field
 done
+# The block ILU built once per physical step (the missile's and the wing's case files): a
+# restart still continues bit for bit, the factors rebuilt where the straight run rebuilds.
+coupled_case kept_straight 4 "" kept_straight physical_step
+coupled_case kept_first 2 "" kept_first physical_step
+check "coupled missile, factors kept per step, 4 steps" "${mpirun[@]}" -np 2 "$spinflex" run "$work/kept_straight.yaml"
+check "and 2 steps" "${mpirun[@]}" -np 2 "$spinflex" run "$work/kept_first.yaml"
+cp "$work/coupled/kept_first/kept_first_history.h5" "$work/coupled/kept_first/kept_second_history.h5"
+coupled_case kept_second 4 "" kept_first physical_step
+check "then 2 more after a restart" "${mpirun[@]}" -np 2 "$spinflex" run "$work/kept_second.yaml" --restart "$work/coupled/kept_first/kept_first_checkpoint.h5"
+check "the restart with kept factors: the same history, bit for bit" compare_histories "$work/coupled/kept_straight/kept_straight_history.h5" "$work/coupled/kept_first/kept_second_history.h5" 0
+check "and the same state, bit for bit" h5diff "$work/coupled/kept_straight/kept_straight_checkpoint.h5" "$work/coupled/kept_first/kept_second_checkpoint.h5" /fields/state /fields/state
 cat > "$work/bad_centre.yaml" <<YAML
 mesh: {file: $meshes/missile_tiny.msh}
 freestream: {mach: 2.5, pressure: 35600.0, temperature: 236.15}

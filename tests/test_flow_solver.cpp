@@ -469,10 +469,13 @@ namespace {
 // pseudo-time solver, each step converged `orders` orders; returns the global state.
 std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, int& most,
                              const std::string& preconditioner = "scalar",
-                             bool extrapolate_start = false, double* start_relative = nullptr) {
+                             bool extrapolate_start = false, double* start_relative = nullptr,
+                             bool preconditioner_per_step = false,
+                             long long* jacobian_builds = nullptr) {
     DistributedMesh distributed = sod_tube(cells);
     FlowSettings settings = sod_settings();
     settings.extrapolate_start = extrapolate_start;
+    settings.preconditioner_per_physical_step = preconditioner_per_step;
     settings.pseudo_time_solver = pseudo;
     settings.krylov_iterations = 20;
     settings.krylov_tolerance = 1e-3;
@@ -493,6 +496,7 @@ std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, 
         most = std::max(most, sub);
         solver.end_physical_step();
     }
+    if (jacobian_builds) *jacobian_builds = solver.block_jacobian_builds();
     return gather_global(distributed, solver.state(), 5);
 }
 
@@ -556,6 +560,27 @@ TEST(FlowSolver, NewtonKrylovAndLuSgsSolveTheSameUnsteadyEquations) {
     if (!serial.empty()) {
         EXPECT_LT(max_relative_difference(newton, serial), 1e-6);
     }
+}
+
+TEST(FlowSolver, ABlockPreconditionerKeptForThePhysicalStepChangesThePathOnly) {
+    // Built at the first Newton step of each physical step and kept for its later ones,
+    // the block ILU factors only precondition: the Newton residual is the current state's,
+    // so 8 orders per step give the same BDF2 solution as factors rebuilt at every Newton
+    // step (to the 1e-6 the sub-iteration error accumulates to, as above), with one build
+    // per physical step instead of one per Newton step.
+    int most_fresh = 0, most_kept = 0;
+    long long builds_fresh = 0, builds_kept = 0;
+    const auto fresh = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_fresh, "block_ilu",
+                                false, nullptr, false, &builds_fresh);
+    const auto kept = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_kept, "block_ilu",
+                               false, nullptr, true, &builds_kept);
+    const std::string what =
+        "factors rebuilt every Newton step (" + std::to_string(builds_fresh) + " builds, at most " +
+        std::to_string(most_fresh) + " Newton steps) vs every physical step (" +
+        std::to_string(builds_kept) + ", at most " + std::to_string(most_kept) + ")";
+    EXPECT_LT(reported_difference(kept, fresh, what), 1e-6);
+    EXPECT_EQ(builds_kept, 60);
+    EXPECT_GT(builds_fresh, 2 * builds_kept); // more than two Newton steps per step
 }
 
 TEST(FlowSolver, NewtonKrylovConvergesTheWedgeWithEveryPreconditioner) {

@@ -32,6 +32,7 @@ numerics:
   krylov_iterations: 8
   krylov_tolerance: 0.03
   preconditioner: block_ilu
+  preconditioner_refresh: physical_step   # factors built once per step: the same step, less time
 boundaries:
   wall: slip_wall
   farfield: farfield

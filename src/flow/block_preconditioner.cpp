@@ -27,6 +27,7 @@ void FlowSolver::build_block_jacobian() {
     const Index owned = mesh.owned_cell_count;
     const GasModel& gas = settings_.gas;
     const double unsteady = bdf_diagonal();
+    ++block_jacobian_builds_;
     face_blocks_.assign(std::size_t(mesh.interior_face_count) * 50, 0.0f);
     std::vector<Block5> diagonal(owned);
     for (Index i = 0; i < owned; ++i)

@@ -170,12 +170,12 @@ FlowCase read_flow_case(const ConfigSection& root) {
     flow.max_mach = result.mach < 1.0 ? 10.0 : 0.0; // (see FlowSettings::max_mach)
     if (root.has("numerics")) {
         const ConfigSection numerics = root.section("numerics");
-        numerics.allow_only({"flux", "order", "limiter", "venkatakrishnan_k",
-                             "freeze_limiter_after_orders", "lusgs_relaxation",
-                             "first_order_iterations", "pseudo_time_solver", "krylov_iterations",
-                             "krylov_tolerance", "limiter_subiterations", "preconditioner_sweeps",
-                             "preconditioner", "max_mach", "subiteration_start",
-                             "limiter_refreeze_tolerance", "limiter_refreeze_relaxation"});
+        numerics.allow_only(
+            {"flux", "order", "limiter", "venkatakrishnan_k", "freeze_limiter_after_orders",
+             "lusgs_relaxation", "first_order_iterations", "pseudo_time_solver",
+             "krylov_iterations", "krylov_tolerance", "limiter_subiterations",
+             "preconditioner_sweeps", "preconditioner", "preconditioner_refresh", "max_mach",
+             "subiteration_start", "limiter_refreeze_tolerance", "limiter_refreeze_relaxation"});
         flow.flux = numerics.text("flux", flow.flux);
         try {
             numerical_flux(flow.flux);
@@ -232,6 +232,15 @@ FlowCase read_flow_case(const ConfigSection& root) {
                                                 "' (valid: scalar, block_sgs, block_ilu)");
         flow.preconditioner_sweeps =
             numerics.count("preconditioner_sweeps", flow.preconditioner_sweeps, 1, 1000);
+        const std::string refresh = numerics.text("preconditioner_refresh", "newton_step");
+        if (refresh != "newton_step" && refresh != "physical_step")
+            numerics.fail("preconditioner_refresh",
+                          "unknown refresh '" + refresh + "' (valid: newton_step, physical_step)");
+        if (refresh == "physical_step" && flow.preconditioner == "scalar")
+            numerics.fail("preconditioner_refresh",
+                          "physical_step keeps a block Jacobian: it needs preconditioner "
+                          "block_sgs or block_ilu");
+        flow.preconditioner_per_physical_step = refresh == "physical_step";
         flow.max_mach = numerics.number("max_mach", flow.max_mach);
         if (!(flow.max_mach > result.mach) && flow.max_mach != 0.0)
             numerics.fail("max_mach", "must be above the free-stream Mach number (or 0: no bound)");

@@ -569,6 +569,7 @@ int FlowSolver::begin_physical_step(double dt) {
     time_step_ = dt;
     reference_residual_ = -1.0;
     surface_current_ = false;
+    block_jacobian_current_ = false;
     // The limiter of this step is set at its first sub-iteration (see FlowSettings).
     if (settings_.limiter_subiterations > 0) limiter_frozen_ = false;
     subiterations_in_step_ = 0;

@@ -86,6 +86,12 @@ struct FlowSettings {
     // (sweeps of the exact first-order Jacobian of the run's flux, 5x5 blocks) or
     // "block_ilu" (its block ILU(0) factors).
     std::string preconditioner = "scalar";
+    // Unsteady, block preconditioners: the Jacobian and its factors are built at the first
+    // Newton step of each physical step and serve its later Newton steps too (true), or
+    // are rebuilt at every Newton step (false). Only the preconditioner is lagged: the
+    // Newton residual and its products are those of the current state, so the converged
+    // step is the same; a restart rebuilds at the same step as a straight run.
+    bool preconditioner_per_physical_step = false;
     double krylov_tolerance = 0.05; // and the linear residual drop that ends them
     // Pseudo-iterations run first order before second order starts (a robust start from
     // a uniform flow, e.g. behind the missile's blunt base).
@@ -194,6 +200,7 @@ class FlowSolver {
     // Restarts: what a checkpoint needs beyond the state to continue a run bit for bit.
     long long iteration_count() const { return iterations_; }
     long long krylov_fallbacks() const { return krylov_fallbacks_; }
+    long long block_jacobian_builds() const { return block_jacobian_builds_; }
     void set_iteration_count(long long count) { iterations_ = count; }
     bool limiter_frozen() const { return limiter_frozen_; }
     // 5 limiter factors per owned cell (empty before the first limited residual).
@@ -272,6 +279,7 @@ class FlowSolver {
     std::vector<double> diagonal_inverse_; // and 25 per owned cell
     std::vector<Index> ilu_offsets_, ilu_columns_, ilu_faces_; // block ILU(0) pattern
     std::vector<float> ilu_values_;                            // and its L, U blocks
+    bool block_jacobian_current_ = false; // built in this physical step (see settings)
     bool limiter_frozen_ = false, second_order_ = false;
     long long iterations_ = 0;
     double reference_residual_ = -1.0, first_residual_ = -1.0;
@@ -286,7 +294,8 @@ class FlowSolver {
     double time_step_ = 0.0;
     long long physical_step_ = 0;
     int subiterations_in_step_ = 0;
-    long long krylov_fallbacks_ = 0; // Newton-Krylov iterations that fell back to LU-SGS
+    long long krylov_fallbacks_ = 0;      // Newton-Krylov iterations that fell back to LU-SGS
+    long long block_jacobian_builds_ = 0; // block preconditioners built (and factored)
 };
 
 } // namespace spinflex

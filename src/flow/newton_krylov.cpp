@@ -76,7 +76,10 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below,
     };
     const double state_norm = scaled_norm(base_state.data());
     const bool block = settings_.preconditioner != "scalar";
-    if (block) build_block_jacobian();
+    const bool reuse =
+        settings_.preconditioner_per_physical_step && time_step_ > 0.0 && block_jacobian_current_;
+    if (block && !reuse) build_block_jacobian();
+    block_jacobian_current_ = block;
     std::vector<double> rhs(owned * 5);
     auto precondition = [&](const std::vector<double>& in, std::vector<double>& correction) {
         for (std::size_t e = 0; e < in.size(); ++e)
