@@ -6,14 +6,14 @@
 #     Newton-Krylov + block ILU, 3 orders per step, 8 modes, eta_1(0) = 1, spinning);
 #   --wing: cases/agard445/flutter_coarse.yaml (Roe, V_f = 0.342, 4 modes);
 # each as the case file has it but with numerics.preconditioner_refresh newton_step, then
-# physical_step, then physical_step and subiteration_start: extrapolated, then that and
-# aeroelastic.force_tolerance 1e-4 (Q's change also ends a step); against bench_flow's
-# LU-SGS iteration (second order, limiter active, the case's flux) on the same mesh.
-# Alternated REPEATS times; the best of each is reported.
+# physical_step, then physical_step kept for the case file's preconditioner_refresh_steps
+# (K: the case file as it is), then both of these with subiteration_start: extrapolated; against
+# bench_flow's LU-SGS iteration (second order, limiter active, the case's flux) on the
+# same mesh. Alternated REPEATS times; the best of each is reported.
 #   usage: scripts/bench-step.sh [--wing] [STEPS (default 30)] [REPEATS (default 2)]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
+if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
 wing=0
 if [ "${1:-}" = "--wing" ]; then wing=1; shift; fi
 steps=${1:-30}
@@ -37,23 +37,26 @@ if [ ! -s "$steady" ]; then
       "$cases/steady_coarse.yaml" > "$work/steady.yaml"
   "${mpirun[@]}" "$build/spinflex" run "$work/steady.yaml" | tail -1
 fi
-variants="newton_step physical_step extrapolated extrapolated_forces"
+variants="newton_step physical_step kept extrapolated_physical_step extrapolated_kept"
+kept=$(sed -n 's/^  preconditioner_refresh_steps: *\([0-9]*\).*/\1/p' "$cases/$unsteady.yaml")
+[ -n "$kept" ] || { echo "bench-step.sh: no preconditioner_refresh_steps in $cases/$unsteady.yaml" >&2; exit 1; }
 for variant in $variants; do
   sed -e "s|file: mesh/${name}_coarse.msh|file: $mesh|" -e "s|file: structure.yaml|file: $cases/structure.yaml|" \
       -e "s|file: ../../results/${name}_steady_coarse/${name}_steady_coarse_checkpoint.h5|file: $steady|" \
       -e "s|case: $unsteady_case|case: $variant|" -e "s|^  steps: [0-9]*|  steps: $steps|" -e "$every" \
+      -e "/^  preconditioner_refresh:/d" -e "/^  preconditioner_refresh_steps:/d" -e "/^  subiteration_start:/d" \
       -e "s|directory: .*|directory: $work/$variant|" "$cases/$unsteady.yaml" > "$work/$variant.yaml"
   grep -q "^  steps: $steps\b" "$work/$variant.yaml" || { echo "bench-step.sh: could not set the steps in $work/$variant.yaml" >&2; exit 1; }
+  case $variant in
+    newton_step) settings="preconditioner_refresh: newton_step" ;;
+    physical_step) settings="preconditioner_refresh: physical_step" ;;
+    kept) settings="preconditioner_refresh: physical_step\n  preconditioner_refresh_steps: $kept" ;;
+    extrapolated_physical_step) settings="preconditioner_refresh: physical_step\n  subiteration_start: extrapolated" ;;
+    extrapolated_kept) settings="preconditioner_refresh: physical_step\n  preconditioner_refresh_steps: $kept\n  subiteration_start: extrapolated" ;;
+  esac
+  sed -i -e "s|^  preconditioner: block_ilu.*|  preconditioner: block_ilu\n  $settings|" "$work/$variant.yaml"
+  grep -q "^  preconditioner_refresh: " "$work/$variant.yaml" || { echo "bench-step.sh: no block_ilu preconditioner in $work/$variant.yaml" >&2; exit 1; }
 done
-# newton_step / physical_step: the case file with that preconditioner_refresh and nothing else changed
-for refresh in newton_step physical_step; do
-  sed -i -e "/^  preconditioner_refresh:/d" -e "s|^  preconditioner: block_ilu|&\n  preconditioner_refresh: $refresh|" "$work/$refresh.yaml"
-  grep -q "preconditioner_refresh: $refresh" "$work/$refresh.yaml" || { echo "bench-step.sh: no block_ilu preconditioner in $work/$refresh.yaml" >&2; exit 1; }
-done
-sed -i -e "s|  flux: $flux|  flux: $flux\n  subiteration_start: extrapolated|" -e "/^  preconditioner_refresh:/d" \
-    -e "s|^  preconditioner: block_ilu|&\n  preconditioner_refresh: physical_step|" "$work/extrapolated.yaml"
-sed -e "s|^aeroelastic:|&\n  force_tolerance: 1.0e-4|" -e "s|directory: .*|directory: $work/extrapolated_forces|" \
-    -e "s|case: extrapolated|case: extrapolated_forces|" "$work/extrapolated.yaml" > "$work/extrapolated_forces.yaml"
 
 summarise() { # variant -> "s/step_all s/step_after evaluations_all evaluations_after orders_min"
   /usr/bin/python3 - "$work/$1/$1_history.h5" <<'PY'
@@ -84,8 +87,9 @@ cells=$(sed -n "s/.*[( ]\([0-9][0-9]*\) cells.*/\1/p" "$work/newton_step.log" | 
 echo "$label (${cells:-?} cells), 2 ranks: one steady LU-SGS iteration $lusgs s (best of $repeats)"
 for variant in $variants; do
   sort -g "$work/$variant.txt" | head -1 | while read -r all after evaluations_all evaluations_after orders; do
+    label=${variant/kept/kept_${kept}_steps}
     printf '%-20s steps 1-%d: %.3f s/step = %.1f LU-SGS iterations (%.1f residual evaluations); steps 11-%d: %.3f s/step = %.1f LU-SGS iterations (%.1f evaluations); least drop %.2f orders\n' \
-      "$variant" "$steps" "$all" "$(awk -v a="$all" -v b="$lusgs" 'BEGIN { print a / b }')" "$evaluations_all" "$steps" "$after" \
+      "$label" "$steps" "$all" "$(awk -v a="$all" -v b="$lusgs" 'BEGIN { print a / b }')" "$evaluations_all" "$steps" "$after" \
       "$(awk -v a="$after" -v b="$lusgs" 'BEGIN { print a / b }')" "$evaluations_after" "$orders"
   done
 done

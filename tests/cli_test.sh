@@ -486,6 +486,9 @@ check_output "naming the valid ones" "$work/err.txt" "bad_flow.yaml:4: 'numerics
 sed -i -e 's/preconditioner_refresh: every_step}/preconditioner_refresh: physical_step}/' "$work/bad_flow.yaml"
 check "a refresh of the scalar preconditioner is refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
 check_output "saying what it needs" "$work/err.txt" "'numerics.preconditioner_refresh': physical_step keeps a block Jacobian: it needs preconditioner block_sgs or block_ilu"
+sed -i -e 's/preconditioner_refresh: physical_step}/preconditioner: block_ilu, preconditioner_refresh_steps: 5}/' "$work/bad_flow.yaml"
+check "factors kept across steps without physical_step are refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
+check_output "saying what they need" "$work/err.txt" "'numerics.preconditioner_refresh_steps': keeps the preconditioner across physical steps: it needs preconditioner_refresh: physical_step"
 
 
 # Coupled aeroelastic runs on the tiny missile (15 034 cells), from its steady flow.
@@ -603,6 +606,28 @@ coupled_case kept_second 4 "" kept_first physical_step
 check "then 2 more after a restart" "${mpirun[@]}" -np 2 "$spinflex" run "$work/kept_second.yaml" --restart "$work/coupled/kept_first/kept_first_checkpoint.h5"
 check "the restart with kept factors: the same history, bit for bit" compare_histories "$work/coupled/kept_straight/kept_straight_history.h5" "$work/coupled/kept_first/kept_second_history.h5" 0
 check "and the same state, bit for bit" h5diff "$work/coupled/kept_straight/kept_straight_checkpoint.h5" "$work/coupled/kept_first/kept_second_checkpoint.h5" /fields/state /fields/state
+# Kept across physical steps too (built at steps 0, 1, 2 of 4 here): a restart at a multiple
+# of the refresh steps continues bit for bit; elsewhere it says that its path differs.
+every2="physical_step, preconditioner_refresh_steps: 2"
+coupled_case across_straight 4 "" across_straight "$every2"
+coupled_case across_first 2 "" across_first "$every2"
+check "coupled missile, factors kept for 2 steps, 4 steps" "${mpirun[@]}" -np 2 "$spinflex" run "$work/across_straight.yaml"
+check_output "built at steps 0, 1 and 2 (none stale: 2 orders per Newton step)" "$work/out.txt" "block preconditioner: 3 builds, 0 of them before their step"
+check "and 2 steps" "${mpirun[@]}" -np 2 "$spinflex" run "$work/across_first.yaml"
+cp "$work/coupled/across_first/across_first_history.h5" "$work/coupled/across_first/across_second_history.h5"
+coupled_case across_second 4 "" across_first "$every2"
+check "then 2 more after a restart at step 2" "${mpirun[@]}" -np 2 "$spinflex" run "$work/across_second.yaml" --restart "$work/coupled/across_first/across_first_checkpoint.h5"
+check "the restart: the same history, bit for bit" compare_histories "$work/coupled/across_straight/across_straight_history.h5" "$work/coupled/across_first/across_second_history.h5" 0
+check "and the same state, bit for bit" h5diff "$work/coupled/across_straight/across_straight_checkpoint.h5" "$work/coupled/across_first/across_second_checkpoint.h5" /fields/state /fields/state
+coupled_case across_one 1 "" across_one "$every2"
+check "a run of 1 step kept for 2" "${mpirun[@]}" -np 2 "$spinflex" run "$work/across_one.yaml"
+cp "$work/coupled/across_one/across_one_history.h5" "$work/coupled/across_one/across_odd_history.h5"
+coupled_case across_odd 2 "" across_one "$every2"
+check "restarted at step 1" "${mpirun[@]}" -np 2 "$spinflex" run "$work/across_odd.yaml" --restart "$work/coupled/across_one/across_one_checkpoint.h5"
+check_output "says that its path differs from a straight run's" "$work/out.txt" "step 1 is not a multiple of numerics.preconditioner_refresh_steps (2): the preconditioner is built now"
+coupled_case across_three 2 "" across_three "physical_step, preconditioner_refresh_steps: 3"
+check "factors kept for a count that does not divide checkpoint_every are refused" expect_exit 1 "${mpirun[@]}" -np 2 "$spinflex" run "$work/across_three.yaml"
+check_output "naming both keys" "$work/err.txt" "'numerics.preconditioner_refresh_steps': 3 does not divide output.checkpoint_every (200): a restart from a checkpoint builds the preconditioner"
 cat > "$work/bad_centre.yaml" <<YAML
 mesh: {file: $meshes/missile_tiny.msh}
 freestream: {mach: 2.5, pressure: 35600.0, temperature: 236.15}

@@ -471,11 +471,12 @@ std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, 
                              const std::string& preconditioner = "scalar",
                              bool extrapolate_start = false, double* start_relative = nullptr,
                              bool preconditioner_per_step = false,
-                             long long* jacobian_builds = nullptr) {
+                             long long* jacobian_builds = nullptr, int refresh_steps = 1) {
     DistributedMesh distributed = sod_tube(cells);
     FlowSettings settings = sod_settings();
     settings.extrapolate_start = extrapolate_start;
     settings.preconditioner_per_physical_step = preconditioner_per_step;
+    settings.preconditioner_refresh_steps = refresh_steps;
     settings.pseudo_time_solver = pseudo;
     settings.krylov_iterations = 20;
     settings.krylov_tolerance = 1e-3;
@@ -497,6 +498,34 @@ std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, 
         solver.end_physical_step();
     }
     if (jacobian_builds) *jacobian_builds = solver.block_jacobian_builds();
+    return gather_global(distributed, solver.state(), 5);
+}
+
+// The Sod tube of 60 cells, 8 orders per step, 30 steps whose pseudo-time CFL falls from
+// 1000 to 1 at step 15, block ILU factors kept per physical step and for `refresh_steps`
+// steps.
+std::vector<double> sod_cfl_change(int refresh_steps, long long& builds, int& most) {
+    DistributedMesh distributed = sod_tube(60);
+    FlowSettings settings = sod_settings();
+    settings.pseudo_time_solver = PseudoTimeSolver::newton_krylov;
+    settings.krylov_iterations = 20;
+    settings.krylov_tolerance = 1e-3;
+    settings.preconditioner = "block_ilu";
+    settings.preconditioner_per_physical_step = true;
+    settings.preconditioner_refresh_steps = refresh_steps;
+    FlowSolver solver(world(), distributed, settings);
+    start_sod(solver);
+    most = 0;
+    for (int step = 0; step < 30; ++step) {
+        solver.begin_physical_step(0.2 / 60);
+        const double cfl = step < 15 ? 1e3 : 1.0;
+        int sub = 0;
+        while (sub < 400 && solver.iterate(cfl, 1e-8).relative >= 1e-8)
+            ++sub;
+        most = std::max(most, sub);
+        solver.end_physical_step();
+    }
+    builds = solver.block_jacobian_builds();
     return gather_global(distributed, solver.state(), 5);
 }
 
@@ -562,25 +591,59 @@ TEST(FlowSolver, NewtonKrylovAndLuSgsSolveTheSameUnsteadyEquations) {
     }
 }
 
+namespace {
+// The Sod tube (60 cells, 8 orders per step) with block ILU factors built at every Newton
+// step against factors kept for the physical step and for `refresh_steps` of them: the
+// largest difference of the states (printed with the builds and Newton steps of each).
+double kept_against_fresh(int refresh_steps, long long& builds_fresh, long long& builds_kept) {
+    int most_fresh = 0, most_kept = 0;
+    const auto fresh = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_fresh, "block_ilu",
+                                false, nullptr, false, &builds_fresh);
+    const auto kept = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_kept, "block_ilu",
+                               false, nullptr, true, &builds_kept, refresh_steps);
+    const std::string what = "factors rebuilt every Newton step (" + std::to_string(builds_fresh) +
+                             " builds, at most " + std::to_string(most_fresh) +
+                             " Newton steps) vs kept for " + std::to_string(refresh_steps) +
+                             " physical step(s) (" + std::to_string(builds_kept) + ", at most " +
+                             std::to_string(most_kept) + ")";
+    return reported_difference(kept, fresh, what);
+}
+} // namespace
+
 TEST(FlowSolver, ABlockPreconditionerKeptForThePhysicalStepChangesThePathOnly) {
     // Built at the first Newton step of each physical step and kept for its later ones,
     // the block ILU factors only precondition: the Newton residual is the current state's,
     // so 8 orders per step give the same BDF2 solution as factors rebuilt at every Newton
     // step (to the 1e-6 the sub-iteration error accumulates to, as above), with one build
     // per physical step instead of one per Newton step.
-    int most_fresh = 0, most_kept = 0;
     long long builds_fresh = 0, builds_kept = 0;
-    const auto fresh = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_fresh, "block_ilu",
-                                false, nullptr, false, &builds_fresh);
-    const auto kept = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_kept, "block_ilu",
-                               false, nullptr, true, &builds_kept);
-    const std::string what =
-        "factors rebuilt every Newton step (" + std::to_string(builds_fresh) + " builds, at most " +
-        std::to_string(most_fresh) + " Newton steps) vs every physical step (" +
-        std::to_string(builds_kept) + ", at most " + std::to_string(most_kept) + ")";
-    EXPECT_LT(reported_difference(kept, fresh, what), 1e-6);
+    EXPECT_LT(kept_against_fresh(1, builds_fresh, builds_kept), 1e-6);
     EXPECT_EQ(builds_kept, 60);
     EXPECT_GT(builds_fresh, 2 * builds_kept); // more than two Newton steps per step
+}
+
+TEST(FlowSolver, ABlockPreconditionerKeptAcrossPhysicalStepsChangesThePathOnly) {
+    // Kept for 10 physical steps (built at steps 0, 1 - the first BDF2 step - and 10, 20,
+    // .., 50 of the 60), the factors still only precondition: the same BDF2 solution as
+    // with factors built at every Newton step, to the 1e-6 of the tests above.
+    long long builds_fresh = 0, builds_kept = 0;
+    EXPECT_LT(kept_against_fresh(10, builds_fresh, builds_kept), 1e-6);
+    EXPECT_EQ(builds_kept, 7);
+    // Factors of an earlier step are rebuilt once a Newton step with them gains less than
+    // half an order. Forced here: from step 15 on a pseudo-time CFL of 1 lets no Newton step
+    // gain more than about 0.3 orders, so each of steps 15-29 rebuilds once (at its second
+    // Newton step: then its factors are its own), and the solution stays the same.
+    int most_adaptive = 0, most_fresh_jump = 0;
+    long long builds_adaptive = 0, builds_fresh_jump = 0;
+    const auto adaptive = sod_cfl_change(1000, builds_adaptive, most_adaptive);
+    const auto fresh_jump = sod_cfl_change(1, builds_fresh_jump, most_fresh_jump);
+    const std::string jump_what =
+        "CFL 1000 -> 1 at step 15, factors kept for the run (" + std::to_string(builds_adaptive) +
+        " builds, at most " + std::to_string(most_adaptive) + " Newton steps) vs every step (" +
+        std::to_string(builds_fresh_jump) + ", at most " + std::to_string(most_fresh_jump) + ")";
+    EXPECT_LT(reported_difference(adaptive, fresh_jump, jump_what), 1e-6);
+    EXPECT_GT(builds_adaptive, 2);  // rebuilt after the change
+    EXPECT_LE(builds_adaptive, 17); // at most once per step, and only after it
 }
 
 TEST(FlowSolver, NewtonKrylovConvergesTheWedgeWithEveryPreconditioner) {

@@ -32,6 +32,7 @@ numerics:
   krylov_tolerance: 0.03
   preconditioner: block_ilu
   preconditioner_refresh: physical_step   # factors built once per step: the same step, less time
+  preconditioner_refresh_steps: 10    # and kept for 10 steps: 18 % less time (docs/performance.md)
 boundaries:
   wall: slip_wall
   symmetry: symmetry

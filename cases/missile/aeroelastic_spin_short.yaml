@@ -26,6 +26,7 @@ numerics:
   krylov_tolerance: 0.03
   preconditioner: block_ilu
   preconditioner_refresh: physical_step   # factors built once per step: the same step, less time
+  preconditioner_refresh_steps: 5     # and kept for 5 steps: 10 % less time (docs/performance.md)
 boundaries:
   wall: slip_wall
   farfield: farfield

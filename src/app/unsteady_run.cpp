@@ -94,6 +94,17 @@ UnsteadyRun::UnsteadyRun(const Communicator& world, DistributedMesh& mesh,
                          const ConfigSection& root, FlowCase flow_case, const FlowRunPaths& paths)
     : world_(world), mesh_(mesh), case_(std::move(flow_case)), paths_(paths),
       log(world, paths.job_start), rigid_(parts_.rigid) {
+    const int refresh = case_.flow.preconditioner_refresh_steps;
+    if (paths_.checkpoint_every % refresh != 0) try {
+            root.section("numerics")
+                .fail("preconditioner_refresh_steps",
+                      std::to_string(refresh) + " does not divide output.checkpoint_every (" +
+                          std::to_string(paths_.checkpoint_every) +
+                          "): a restart from a checkpoint builds the preconditioner, so the "
+                          "straight run must build it at the checkpoint's step too");
+        } catch (const Error& error) {
+            throw CollectiveError(error.what());
+        }
     std::filesystem::create_directories(paths_.output_directory);
     set_up_coupling(root);
     // A restart's saved morphs spare the selections.
@@ -211,6 +222,12 @@ void UnsteadyRun::start_or_resume() {
     new_run_ = false;
     log("[%8.2f s] restarted from %s at step %lld, t = %.6g s\n", elapsed(), path.c_str(),
         first_step_, step_->time());
+    const int refresh = case_.flow.preconditioner_refresh_steps;
+    if (refresh > 1 && first_step_ % refresh != 0)
+        log("[%8.2f s] step %lld is not a multiple of numerics.preconditioner_refresh_steps (%d): "
+            "the preconditioner is built now, where the straight run kept an older one (the same "
+            "equations; the sub-iterations differ within their tolerance)\n",
+            elapsed(), first_step_, refresh);
 }
 
 void UnsteadyRun::report_initial_state(const MotionReport& initial) {
@@ -562,6 +579,10 @@ int UnsteadyRun::run() {
         describe(last_checkpoint_).c_str(), surface_ ? "; wall series " : "",
         surface_ ? surface_->xdmf_path().c_str() : "");
     log_peak_memory(log, world_, mesh_.mesh);
+    if (case_.flow.preconditioner_refresh_steps > 1)
+        log("[%8.2f s] block preconditioner: %lld builds, %lld of them before their step (kept "
+            "factors that had gone stale)\n",
+            elapsed(), solver_->block_jacobian_builds(), solver_->stale_preconditioner_builds());
     if (solver_->krylov_fallbacks() > 0)
         log("[%8.2f s] note: %lld Newton-Krylov iterations gave a non-finite step and fell back to "
             "LU-SGS (lower the CFL number if this is frequent)\n",

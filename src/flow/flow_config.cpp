@@ -170,12 +170,13 @@ FlowCase read_flow_case(const ConfigSection& root) {
     flow.max_mach = result.mach < 1.0 ? 10.0 : 0.0; // (see FlowSettings::max_mach)
     if (root.has("numerics")) {
         const ConfigSection numerics = root.section("numerics");
-        numerics.allow_only(
-            {"flux", "order", "limiter", "venkatakrishnan_k", "freeze_limiter_after_orders",
-             "lusgs_relaxation", "first_order_iterations", "pseudo_time_solver",
-             "krylov_iterations", "krylov_tolerance", "limiter_subiterations",
-             "preconditioner_sweeps", "preconditioner", "preconditioner_refresh", "max_mach",
-             "subiteration_start", "limiter_refreeze_tolerance", "limiter_refreeze_relaxation"});
+        numerics.allow_only({"flux", "order", "limiter", "venkatakrishnan_k",
+                             "freeze_limiter_after_orders", "lusgs_relaxation",
+                             "first_order_iterations", "pseudo_time_solver", "krylov_iterations",
+                             "krylov_tolerance", "limiter_subiterations", "preconditioner_sweeps",
+                             "preconditioner", "preconditioner_refresh",
+                             "preconditioner_refresh_steps", "max_mach", "subiteration_start",
+                             "limiter_refreeze_tolerance", "limiter_refreeze_relaxation"});
         flow.flux = numerics.text("flux", flow.flux);
         try {
             numerical_flux(flow.flux);
@@ -241,6 +242,12 @@ FlowCase read_flow_case(const ConfigSection& root) {
                           "physical_step keeps a block Jacobian: it needs preconditioner "
                           "block_sgs or block_ilu");
         flow.preconditioner_per_physical_step = refresh == "physical_step";
+        flow.preconditioner_refresh_steps =
+            numerics.count("preconditioner_refresh_steps", 1, 1, 1000000);
+        if (flow.preconditioner_refresh_steps > 1 && !flow.preconditioner_per_physical_step)
+            numerics.fail("preconditioner_refresh_steps",
+                          "keeps the preconditioner across physical steps: it needs "
+                          "preconditioner_refresh: physical_step");
         flow.max_mach = numerics.number("max_mach", flow.max_mach);
         if (!(flow.max_mach > result.mach) && flow.max_mach != 0.0)
             numerics.fail("max_mach", "must be above the free-stream Mach number (or 0: no bound)");

@@ -10,6 +10,7 @@
 //                krylov_iterations, krylov_tolerance,
 //                preconditioner: scalar | block_sgs | block_ilu, preconditioner_sweeps,
 //                preconditioner_refresh: newton_step | physical_step,
+//                preconditioner_refresh_steps,
 //                subiteration_start: previous_step | extrapolated, max_mach}
 //   boundaries: {MARKER: slip_wall | symmetry | farfield | supersonic_inflow | supersonic_outflow}
 //   time:       {mode: steady | unsteady, cfl, cfl_start, cfl_ramp_iterations,

@@ -569,7 +569,10 @@ int FlowSolver::begin_physical_step(double dt) {
     time_step_ = dt;
     reference_residual_ = -1.0;
     surface_current_ = false;
-    block_jacobian_current_ = false;
+    if (physical_step_ <= 1 || physical_step_ % settings_.preconditioner_refresh_steps == 0)
+        block_jacobian_current_ = false;
+    block_jacobian_inherited_ = block_jacobian_current_;
+    newton_start_relative_ = -1.0;
     // The limiter of this step is set at its first sub-iteration (see FlowSettings).
     if (settings_.limiter_subiterations > 0) limiter_frozen_ = false;
     subiterations_in_step_ = 0;

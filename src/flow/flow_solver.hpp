@@ -92,6 +92,11 @@ struct FlowSettings {
     // Newton residual and its products are those of the current state, so the converged
     // step is the same; a restart rebuilds at the same step as a straight run.
     bool preconditioner_per_physical_step = false;
+    // With preconditioner_per_physical_step: kept across physical steps too, built at the
+    // first Newton step of steps 0, 1, N, 2N, ... of the run (the BDF1 step 0 has its own
+    // diagonal), and sooner once a Newton step with factors of an earlier step gained less
+    // than half an order. A checkpoint every multiple of N steps then restarts bit for bit.
+    int preconditioner_refresh_steps = 1;
     double krylov_tolerance = 0.05; // and the linear residual drop that ends them
     // Pseudo-iterations run first order before second order starts (a robust start from
     // a uniform flow, e.g. behind the missile's blunt base).
@@ -201,6 +206,8 @@ class FlowSolver {
     long long iteration_count() const { return iterations_; }
     long long krylov_fallbacks() const { return krylov_fallbacks_; }
     long long block_jacobian_builds() const { return block_jacobian_builds_; }
+    // Of these, the builds before their time: kept factors that had gone stale.
+    long long stale_preconditioner_builds() const { return stale_preconditioner_builds_; }
     void set_iteration_count(long long count) { iterations_ = count; }
     bool limiter_frozen() const { return limiter_frozen_; }
     // 5 limiter factors per owned cell (empty before the first limited residual).
@@ -279,7 +286,9 @@ class FlowSolver {
     std::vector<double> diagonal_inverse_; // and 25 per owned cell
     std::vector<Index> ilu_offsets_, ilu_columns_, ilu_faces_; // block ILU(0) pattern
     std::vector<float> ilu_values_;                            // and its L, U blocks
-    bool block_jacobian_current_ = false; // built in this physical step (see settings)
+    bool block_jacobian_current_ = false;   // may serve this Newton step (see settings)
+    bool block_jacobian_inherited_ = false; // built in an earlier physical step
+    double newton_start_relative_ = -1.0;   // this step's last Newton step's start residual
     bool limiter_frozen_ = false, second_order_ = false;
     long long iterations_ = 0;
     double reference_residual_ = -1.0, first_residual_ = -1.0;
@@ -296,6 +305,7 @@ class FlowSolver {
     int subiterations_in_step_ = 0;
     long long krylov_fallbacks_ = 0;      // Newton-Krylov iterations that fell back to LU-SGS
     long long block_jacobian_builds_ = 0; // block preconditioners built (and factored)
+    long long stale_preconditioner_builds_ = 0;
 };
 
 } // namespace spinflex

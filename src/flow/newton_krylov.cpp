@@ -76,10 +76,20 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below,
     };
     const double state_norm = scaled_norm(base_state.data());
     const bool block = settings_.preconditioner != "scalar";
-    const bool reuse =
-        settings_.preconditioner_per_physical_step && time_step_ > 0.0 && block_jacobian_current_;
-    if (block && !reuse) build_block_jacobian();
+    // Factors kept from an earlier physical step are rebuilt once a Newton step with them
+    // gained less than half an order: on the medium missile, factors 2-5 steps old took
+    // 9-16 Newton steps where fresh ones took 6.
+    const bool stale = block_jacobian_inherited_ && newton_start_relative_ > 0.0 &&
+                       report.relative > std::pow(10.0, -0.5) * newton_start_relative_;
+    const bool reuse = settings_.preconditioner_per_physical_step && time_step_ > 0.0 &&
+                       block_jacobian_current_ && !stale;
+    if (block && !reuse) {
+        build_block_jacobian();
+        stale_preconditioner_builds_ += stale;
+        block_jacobian_inherited_ = false;
+    }
     block_jacobian_current_ = block;
+    newton_start_relative_ = report.relative;
     std::vector<double> rhs(owned * 5);
     auto precondition = [&](const std::vector<double>& in, std::vector<double>& correction) {
         for (std::size_t e = 0; e < in.size(); ++e)
