@@ -4,16 +4,18 @@
 # from the steady flow (the first 10 are the start and are reported apart):
 #   missile (default): cases/missile/aeroelastic_spin_coarse.yaml (AUSM+ second order,
 #     Newton-Krylov + block ILU, 3 orders per step, 8 modes, eta_1(0) = 1, spinning);
-#   --wing: cases/agard445/flutter_coarse.yaml (Roe, V_f = 0.342, 4 modes);
-# each as the case file has it but with numerics.preconditioner_refresh newton_step, then
-# physical_step, then physical_step kept for the case file's preconditioner_refresh_steps
-# (K: the case file as it is), then both of these with subiteration_start: extrapolated; against
-# bench_flow's LU-SGS iteration (second order, limiter active, the case's flux) on the
-# same mesh. Alternated REPEATS times; the best of each is reported.
+#   --wing: cases/agard445/flutter_coarse.yaml (Roe, V_f = 0.342, 4 modes, 3.5 orders
+#     per step from the extrapolated start);
+# each with the case file's drop orders and GMRES, and numerics.preconditioner_refresh
+# newton_step, then physical_step, then physical_step kept for the case file's
+# preconditioner_refresh_steps (K), all from U^n, then the last two from the extrapolated
+# start (the missile's case file is kept_K_steps, the wing's extrapolated_kept_K_steps);
+# against bench_flow's LU-SGS iteration (second order, limiter active, the case's flux) on
+# the same mesh. Alternated REPEATS times; the best of each is reported.
 #   usage: scripts/bench-step.sh [--wing] [STEPS (default 30)] [REPEATS (default 2)]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
+if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
 wing=0
 if [ "${1:-}" = "--wing" ]; then wing=1; shift; fi
 steps=${1:-30}
