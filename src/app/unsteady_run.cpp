@@ -94,8 +94,11 @@ UnsteadyRun::UnsteadyRun(const Communicator& world, DistributedMesh& mesh,
                          const ConfigSection& root, FlowCase flow_case, const FlowRunPaths& paths)
     : world_(world), mesh_(mesh), case_(std::move(flow_case)), paths_(paths),
       log(world, paths.job_start), rigid_(parts_.rigid) {
+    // A restart builds the preconditioner at its first step: the straight run must build
+    // it at every checkpoint's step too, for the restart to continue bit for bit.
     const int refresh = case_.flow.preconditioner_refresh_steps;
-    if (paths_.checkpoint_every % refresh != 0) try {
+    if (paths_.checkpoint_every % refresh != 0) {
+        try {
             root.section("numerics")
                 .fail("preconditioner_refresh_steps",
                       std::to_string(refresh) + " does not divide output.checkpoint_every (" +
@@ -105,6 +108,7 @@ UnsteadyRun::UnsteadyRun(const Communicator& world, DistributedMesh& mesh,
         } catch (const Error& error) {
             throw CollectiveError(error.what());
         }
+    }
     std::filesystem::create_directories(paths_.output_directory);
     set_up_coupling(root);
     // A restart's saved morphs spare the selections.
