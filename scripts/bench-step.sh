@@ -4,18 +4,20 @@
 # from the steady flow (the first 10 are the start and are reported apart):
 #   missile (default): cases/missile/aeroelastic_spin_coarse.yaml (AUSM+ second order,
 #     Newton-Krylov + block ILU, 3 orders per step, 8 modes, eta_1(0) = 1, spinning);
-#   --wing: cases/agard445/flutter_coarse.yaml (Roe, V_f = 0.342, 4 modes, 3.5 orders
-#     per step from the extrapolated start);
+#   --wing: cases/agard445/flutter_coarse.yaml (Roe, V_f = 0.342, 4 modes, 3 orders per
+#     step from the extrapolated start by GMRES on the assembled first-order Jacobian:
+#     reported last, as first_order_extrapolated_kept; the matrix-free variants before it
+#     at 3.5 orders and GMRES to 0.03, the settings that keep their Q within 1e-4);
 # each with the case file's drop orders and GMRES, and numerics.preconditioner_refresh
 # newton_step, then physical_step, then physical_step kept for the case file's
 # preconditioner_refresh_steps (K), all from U^n, then the last two from the extrapolated
-# start (the missile's case file is kept_K_steps, the wing's extrapolated_kept_K_steps);
+# start (the missile's case file is kept_K_steps);
 # against bench_flow's LU-SGS iteration (second order, limiter active, the case's flux) on
 # the same mesh. Alternated REPEATS times; the best of each is reported.
 #   usage: scripts/bench-step.sh [--wing] [STEPS (default 30)] [REPEATS (default 2)]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
+if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
 wing=0
 if [ "${1:-}" = "--wing" ]; then wing=1; shift; fi
 steps=${1:-30}
@@ -42,8 +44,19 @@ fi
 variants="newton_step physical_step kept extrapolated_physical_step extrapolated_kept"
 kept=$(sed -n 's/^  preconditioner_refresh_steps: *\([0-9]*\).*/\1/p' "$cases/$unsteady.yaml")
 [ -n "$kept" ] || { echo "bench-step.sh: no preconditioner_refresh_steps in $cases/$unsteady.yaml" >&2; exit 1; }
+# A case file on the assembled first-order operator (the wing's) is its own last variant;
+# the matrix-free variants then run with the GMRES tolerance and drop orders that case
+# file had before (0.03, 3.5 orders: Q within 1e-4 of converged steps).
+matrix_free=()
+if grep -q "^  krylov_operator: first_order" "$cases/$unsteady.yaml"; then
+  variants="$variants first_order_extrapolated_kept"
+  matrix_free=(-e "/^  krylov_operator:/d" -e "s|^  krylov_tolerance: .*|  krylov_tolerance: 0.03|"
+               -e "s|^  subiteration_drop_orders: .*|  subiteration_drop_orders: 3.5|")
+fi
 for variant in $variants; do
-  sed -e "s|file: mesh/${name}_coarse.msh|file: $mesh|" -e "s|file: structure.yaml|file: $cases/structure.yaml|" \
+  own=("${matrix_free[@]}")
+  [ "$variant" = first_order_extrapolated_kept ] && own=()
+  sed "${own[@]}" -e "s|file: mesh/${name}_coarse.msh|file: $mesh|" -e "s|file: structure.yaml|file: $cases/structure.yaml|" \
       -e "s|file: ../../results/${name}_steady_coarse/${name}_steady_coarse_checkpoint.h5|file: $steady|" \
       -e "s|case: $unsteady_case|case: $variant|" -e "s|^  steps: [0-9]*|  steps: $steps|" -e "$every" \
       -e "/^  preconditioner_refresh:/d" -e "/^  preconditioner_refresh_steps:/d" -e "/^  subiteration_start:/d" \
@@ -54,7 +67,7 @@ for variant in $variants; do
     physical_step) settings="preconditioner_refresh: physical_step" ;;
     kept) settings="preconditioner_refresh: physical_step\n  preconditioner_refresh_steps: $kept" ;;
     extrapolated_physical_step) settings="preconditioner_refresh: physical_step\n  subiteration_start: extrapolated" ;;
-    extrapolated_kept) settings="preconditioner_refresh: physical_step\n  preconditioner_refresh_steps: $kept\n  subiteration_start: extrapolated" ;;
+    extrapolated_kept | first_order_extrapolated_kept) settings="preconditioner_refresh: physical_step\n  preconditioner_refresh_steps: $kept\n  subiteration_start: extrapolated" ;;
   esac
   sed -i -e "s|^  preconditioner: block_ilu.*|  preconditioner: block_ilu\n  $settings|" "$work/$variant.yaml"
   grep -q "^  preconditioner_refresh: " "$work/$variant.yaml" || { echo "bench-step.sh: no block_ilu preconditioner in $work/$variant.yaml" >&2; exit 1; }

@@ -489,6 +489,12 @@ check_output "saying what it needs" "$work/err.txt" "'numerics.preconditioner_re
 sed -i -e 's/preconditioner_refresh: physical_step}/preconditioner: block_ilu, preconditioner_refresh_steps: 5}/' "$work/bad_flow.yaml"
 check "factors kept across steps without physical_step are refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
 check_output "saying what they need" "$work/err.txt" "'numerics.preconditioner_refresh_steps': keeps the preconditioner across physical steps: it needs preconditioner_refresh: physical_step"
+sed -i -e 's/preconditioner: block_ilu, preconditioner_refresh_steps: 5}/krylov_operator: jacobian}/' "$work/bad_flow.yaml"
+check "an unknown Krylov operator is refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
+check_output "naming the valid ones" "$work/err.txt" "bad_flow.yaml:4: 'numerics.krylov_operator': unknown operator 'jacobian' (valid: matrix_free, first_order)"
+sed -i -e 's/krylov_operator: jacobian}/krylov_operator: first_order}/' "$work/bad_flow.yaml"
+check "the first-order operator without a block preconditioner is refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
+check_output "saying what it needs" "$work/err.txt" "'numerics.krylov_operator': first_order uses the block preconditioner's Jacobian: it needs preconditioner block_ilu or block_sgs"
 
 
 # Coupled aeroelastic runs on the tiny missile (15 034 cells), from its steady flow.
@@ -689,7 +695,7 @@ agard_case() { # name steps directory [numerics]
       -e "s|file: structure.yaml|file: $here/cases/agard445/structure.yaml|" -e "s|steps: 640 |steps: $2 |" -e "s|case: agard445_flutter_coarse|case: $1|" \
       -e "s|directory: ../../results/agard445_flutter_coarse|directory: $work/agard/$3|" -e "s|progress_every: 20|progress_every: 10|" \
       -e "s|checkpoint_every: 100|checkpoint_every: 0|" -e "s|fields_every: 40|fields_every: 0|" "$here/cases/agard445/flutter_coarse.yaml" > "$work/$1.yaml"
-  if [ -n "${4:-}" ]; then sed -i "s|  krylov_iterations: 10|  krylov_iterations: 30|; s|  krylov_tolerance: 0.03|  krylov_tolerance: 1.0e-3|; s|  subiteration_drop_orders: 3|  subiteration_drop_orders: 9|; s|  max_subiterations: 20|  max_subiterations: 30|" "$work/$1.yaml"; fi
+  if [ -n "${4:-}" ]; then sed -i "s|  krylov_iterations: 10|  krylov_iterations: 30|; s|  krylov_tolerance: .*|  krylov_tolerance: 1.0e-3|; s|  subiteration_drop_orders: .*|  subiteration_drop_orders: 9|; s|  max_subiterations: 20|  max_subiterations: 30|" "$work/$1.yaml"; fi
 }
 agard_case agard_1 6 one tight
 agard_case agard_2 6 two tight

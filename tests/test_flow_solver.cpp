@@ -471,9 +471,11 @@ std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, 
                              const std::string& preconditioner = "scalar",
                              bool extrapolate_start = false, double* start_relative = nullptr,
                              bool preconditioner_per_step = false,
-                             long long* jacobian_builds = nullptr, int refresh_steps = 1) {
+                             long long* jacobian_builds = nullptr, int refresh_steps = 1,
+                             bool first_order_operator = false) {
     DistributedMesh distributed = sod_tube(cells);
     FlowSettings settings = sod_settings();
+    settings.krylov_first_order_jacobian = first_order_operator;
     settings.extrapolate_start = extrapolate_start;
     settings.preconditioner_per_physical_step = preconditioner_per_step;
     settings.preconditioner_refresh_steps = refresh_steps;
@@ -589,6 +591,23 @@ TEST(FlowSolver, NewtonKrylovAndLuSgsSolveTheSameUnsteadyEquations) {
     if (!serial.empty()) {
         EXPECT_LT(max_relative_difference(newton, serial), 1e-6);
     }
+}
+
+TEST(FlowSolver, TheFirstOrderJacobianOperatorSolvesTheSameUnsteadyEquations) {
+    // krylov_operator first_order: GMRES on the assembled first-order Jacobian (a defect
+    // correction of the second-order residual) converges to the same BDF2 solution as
+    // LU-SGS, 8 orders per step, to the remaining sub-iteration error.
+    int most_lusgs = 0, most_defect = 0;
+    const auto lusgs = sod_with(PseudoTimeSolver::lu_sgs, 60, 8.0, most_lusgs);
+    const auto defect = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_defect, "block_ilu",
+                                 false, nullptr, false, nullptr, 1, true);
+    const std::string what = "LU-SGS at most " + std::to_string(most_lusgs) +
+                             " iterations, first-order operator at most " +
+                             std::to_string(most_defect);
+    EXPECT_LT(reported_difference(defect, lusgs, what), 1e-6);
+    // The assembled blocks are the first-order residual's Jacobian: with them the defect
+    // correction converges in fewer iterations than LU-SGS's approximate one (9 vs 21).
+    EXPECT_LT(most_defect, most_lusgs);
 }
 
 namespace {

@@ -109,3 +109,26 @@ TEST(Gmres, RightPreconditioningSolvesTheOriginalSystem) {
     const GmresResult plain = gmres(matrix_operator(A), dot_product, rhs, {r.iterations, 0.0});
     EXPECT_GT(plain.relative_residual, 1e3 * r.relative_residual); // what the scaling buys
 }
+
+TEST(Gmres, AKeptWorkspaceGivesTheBitsOfAFreshSolveForAnySystem) {
+    // One workspace through systems of other sizes and iteration counts (the Newton
+    // steps of a run reuse it): every solve is bit for bit the solve with a fresh basis.
+    std::mt19937 random(11);
+    std::normal_distribution<double> g;
+    GmresWorkspace workspace;
+    for (const auto& [n, iterations] : {std::pair{30, 12}, std::pair{50, 25}, std::pair{20, 8}}) {
+        Eigen::MatrixXd A = Eigen::MatrixXd::Identity(n, n) * 4.0;
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j)
+                A(i, j) += 0.5 * g(random);
+        std::vector<double> rhs(n);
+        for (double& v : rhs)
+            v = g(random);
+        const GmresResult fresh = gmres(matrix_operator(A), dot_product, rhs, {iterations, 1e-12});
+        const GmresResult kept =
+            gmres(matrix_operator(A), dot_product, rhs, {iterations, 1e-12}, workspace);
+        EXPECT_EQ(kept.iterations, fresh.iterations);
+        EXPECT_EQ(kept.solution, fresh.solution);
+        EXPECT_EQ(kept.relative_residual, fresh.relative_residual);
+    }
+}

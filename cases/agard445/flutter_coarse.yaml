@@ -29,11 +29,16 @@ numerics:
   limiter: venkatakrishnan
   pseudo_time_solver: newton_krylov
   krylov_iterations: 10
-  krylov_tolerance: 0.03
+  krylov_tolerance: 0.1
+  # Implicit steps on the assembled first-order Jacobian (a defect correction of the
+  # second-order residual): 3 orders leave Q within 5.5e-5 of converged steps, for 10.2
+  # LU-SGS iterations' time per step against matrix-free Newton's 20.3 at the 3.5 orders
+  # it needs (scripts/bench-step.sh --wing; docs/performance.md).
+  krylov_operator: first_order
   preconditioner: block_ilu
-  preconditioner_refresh: physical_step   # factors built once per step: the same step, less time
-  preconditioner_refresh_steps: 10    # and kept for 10 steps: 18 % less time (docs/performance.md)
-  subiteration_start: extrapolated    # with 3.5 orders: Q within 1e-4 (3 orders from U^n: 1.5e-4), fewer evaluations
+  preconditioner_refresh: physical_step   # the Jacobian built once per step (here harmless)
+  preconditioner_refresh_steps: 10    # and kept for 10 steps, rebuilt when it has gone stale
+  subiteration_start: extrapolated    # from 2 U^n - U^(n-1), the limiter of U^n
 boundaries:
   wall: slip_wall
   symmetry: symmetry
@@ -44,7 +49,7 @@ time:
   steps: 640                  # 0.175 s: 2.8 periods of the flutter mode (about 16 Hz)
   cfl: 1000
   max_subiterations: 20
-  subiteration_drop_orders: 3.5
+  subiteration_drop_orders: 3
 structure:
   file: structure.yaml
 aeroelastic:

@@ -21,6 +21,7 @@ numerics:
   pseudo_time_solver: newton_krylov
   krylov_iterations: 20
   krylov_tolerance: 0.05
+  krylov_operator: first_order    # 72 steps, 18-20 s on 2 ranks; matrix-free 54, 24.5 s
   preconditioner: block_ilu
 boundaries:
   wall: slip_wall

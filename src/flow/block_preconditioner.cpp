@@ -86,6 +86,15 @@ void FlowSolver::build_block_jacobian() {
         if (j < owned) diagonal[j] -= right;
     }
     diagonal_inverse_.resize(std::size_t(owned) * 25);
+    if (settings_.krylov_first_order_jacobian) {
+        diagonal_fluxes_.resize(std::size_t(owned) * 25);
+        for (Index i = 0; i < owned; ++i) {
+            const Block fluxes = diagonal[i] - Block::Identity() * (pseudo_time_term_[i] +
+                                                                    unsteady * mesh.cell_volume[i]);
+            for (int e = 0; e < 25; ++e)
+                diagonal_fluxes_[std::size_t(i) * 25 + e] = fluxes.data()[e];
+        }
+    }
     if (settings_.preconditioner == "block_ilu") {
         factor_block_ilu(diagonal);
         return;
@@ -194,6 +203,44 @@ void FlowSolver::block_ilu_solve(const std::vector<double>& rhs, std::vector<dou
         }
         for (int r = 0; r < 5; ++r)
             xi[r] = y[r];
+    }
+}
+
+// out = (V/dtau + 1.5 V/dt + dR1/dU) in over the owned cells, with the face blocks of the
+// last build (ghost cells' entries exchanged) and the current pseudo-time and BDF terms.
+void FlowSolver::first_order_jacobian_product(const std::vector<double>& in,
+                                              std::vector<double>& out) {
+    const Mesh& mesh = distributed_.mesh;
+    const Index owned = mesh.owned_cell_count;
+    const double unsteady = bdf_diagonal();
+    product_input_.resize(std::size_t(mesh.cell_count()) * 5);
+    std::copy(in.begin(), in.end(), product_input_.begin());
+    distributed_.cell_halo.exchange(product_input_, 5);
+    const std::vector<double>& x = product_input_;
+    out.resize(std::size_t(owned) * 5);
+    auto add_product = [](const auto* block, double sign, const double* xj, double* target) {
+        for (int r = 0; r < 5; ++r) {
+            double a = 0.0;
+            for (int c = 0; c < 5; ++c)
+                a += double(block[5 * r + c]) * xj[c];
+            target[r] += sign * a;
+        }
+    };
+    for (Index i = 0; i < owned; ++i) {
+        double* target = &out[std::size_t(i) * 5];
+        const double* xi = &x[std::size_t(i) * 5];
+        const double scalar = pseudo_time_term_[i] + unsteady * mesh.cell_volume[i];
+        for (int r = 0; r < 5; ++r)
+            target[r] = scalar * xi[r];
+        add_product(&diagonal_fluxes_[std::size_t(i) * 25], 1.0, xi, target);
+    }
+    for (Index f = 0; f < mesh.interior_face_count; ++f) {
+        const Index o = mesh.face_owner[f], j = mesh.face_neighbour[f];
+        const float* blocks = &face_blocks_[std::size_t(f) * 50];
+        // Row o, column j: +right; row j, column o: -left (see build_block_jacobian).
+        if (o < owned)
+            add_product(blocks + 25, 1.0, &x[std::size_t(j) * 5], &out[std::size_t(o) * 5]);
+        if (j < owned) add_product(blocks, -1.0, &x[std::size_t(o) * 5], &out[std::size_t(j) * 5]);
     }
 }
 

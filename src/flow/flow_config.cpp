@@ -170,13 +170,26 @@ FlowCase read_flow_case(const ConfigSection& root) {
     flow.max_mach = result.mach < 1.0 ? 10.0 : 0.0; // (see FlowSettings::max_mach)
     if (root.has("numerics")) {
         const ConfigSection numerics = root.section("numerics");
-        numerics.allow_only({"flux", "order", "limiter", "venkatakrishnan_k",
-                             "freeze_limiter_after_orders", "lusgs_relaxation",
-                             "first_order_iterations", "pseudo_time_solver", "krylov_iterations",
-                             "krylov_tolerance", "limiter_subiterations", "preconditioner_sweeps",
-                             "preconditioner", "preconditioner_refresh",
-                             "preconditioner_refresh_steps", "max_mach", "subiteration_start",
-                             "limiter_refreeze_tolerance", "limiter_refreeze_relaxation"});
+        numerics.allow_only({"flux",
+                             "order",
+                             "limiter",
+                             "venkatakrishnan_k",
+                             "freeze_limiter_after_orders",
+                             "lusgs_relaxation",
+                             "first_order_iterations",
+                             "pseudo_time_solver",
+                             "krylov_iterations",
+                             "krylov_tolerance",
+                             "krylov_operator",
+                             "limiter_subiterations",
+                             "preconditioner_sweeps",
+                             "preconditioner",
+                             "preconditioner_refresh",
+                             "preconditioner_refresh_steps",
+                             "max_mach",
+                             "subiteration_start",
+                             "limiter_refreeze_tolerance",
+                             "limiter_refreeze_relaxation"});
         flow.flux = numerics.text("flux", flow.flux);
         try {
             numerical_flux(flow.flux);
@@ -255,6 +268,15 @@ FlowCase read_flow_case(const ConfigSection& root) {
         if (!(flow.krylov_tolerance > 0.0 && flow.krylov_tolerance < 1.0))
             numerics.fail("krylov_tolerance",
                           "must lie between 0 and 1 (a relative residual drop)");
+        const std::string krylov_operator = numerics.text("krylov_operator", "matrix_free");
+        if (krylov_operator != "matrix_free" && krylov_operator != "first_order")
+            numerics.fail("krylov_operator", "unknown operator '" + krylov_operator +
+                                                 "' (valid: matrix_free, first_order)");
+        flow.krylov_first_order_jacobian = krylov_operator == "first_order";
+        if (flow.krylov_first_order_jacobian && flow.preconditioner == "scalar")
+            numerics.fail("krylov_operator",
+                          "first_order uses the block preconditioner's Jacobian: it needs "
+                          "preconditioner block_ilu or block_sgs");
     }
 
     const ConfigSection boundaries = root.section("boundaries");

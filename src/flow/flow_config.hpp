@@ -7,7 +7,7 @@
 //   numerics:   {flux, order, limiter, venkatakrishnan_k, freeze_limiter_after_orders,
 //                lusgs_relaxation, first_order_iterations,
 //                limiter_subiterations, pseudo_time_solver: lu_sgs | newton_krylov,
-//                krylov_iterations, krylov_tolerance,
+//                krylov_iterations, krylov_tolerance, krylov_operator: matrix_free | first_order,
 //                preconditioner: scalar | block_sgs | block_ilu, preconditioner_sweeps,
 //                preconditioner_refresh: newton_step | physical_step,
 //                preconditioner_refresh_steps,

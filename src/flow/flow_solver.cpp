@@ -332,10 +332,11 @@ ResidualReport FlowSolver::iterate(double cfl, double stop_below,
     ++iterations_;
     freeze_limiter_for_step();
     compute_lusgs_diagonal(cfl);
-    std::vector<double> rhs(residual_.size());
+    std::vector<double>& rhs = lusgs_rhs_;
+    std::vector<double>& delta = lusgs_delta_;
+    rhs.resize(residual_.size());
     for (std::size_t k = 0; k < rhs.size(); ++k)
         rhs[k] = -residual_[k];
-    std::vector<double> delta;
     lusgs_solve(state_.data(), primitives_.data(), rhs, delta, true);
     for (std::size_t k = 0; k < delta.size(); ++k)
         state_[k] += delta[k];

@@ -14,6 +14,7 @@
 #include "flow/bc/boundary_condition.hpp"
 #include "flow/flux/flux.hpp"
 #include "flow/gradients.hpp"
+#include "flow/linear/gmres.hpp"
 #include "partition/distributed_mesh.hpp"
 
 #include <Eigen/Core>
@@ -98,6 +99,14 @@ struct FlowSettings {
     // than half an order. A checkpoint every multiple of N steps then restarts bit for bit.
     int preconditioner_refresh_steps = 1;
     double krylov_tolerance = 0.05; // and the linear residual drop that ends them
+    // The operator GMRES solves with: the second-order residual's Jacobian by finite
+    // differences of the residual (a Newton step, "matrix_free"), or the preconditioner's
+    // assembled first-order Jacobian with the pseudo-time and BDF diagonal ("first_order":
+    // an implicit defect-correction step, as SU2's implicit Euler; the residual stays the
+    // second-order one, so the converged state is the same). With first_order a kept
+    // preconditioner (preconditioner_refresh) lags the operator too: measured harmless on
+    // the AGARD wing, not on the missile, whose second-order steps it does not converge.
+    bool krylov_first_order_jacobian = false;
     // Pseudo-iterations run first order before second order starts (a robust start from
     // a uniform flow, e.g. behind the missile's blunt base).
     int first_order_iterations = 0;
@@ -251,6 +260,7 @@ class FlowSolver {
     void compute_lusgs_diagonal(double cfl);
     void lusgs_solve(const double* state, const double* primitives, const std::vector<double>& rhs,
                      std::vector<double>& delta, bool nonlinear, int sweeps = 1) const;
+    void first_order_jacobian_product(const std::vector<double>& in, std::vector<double>& out);
     ResidualReport newton_krylov_iterate(double cfl, double stop_below,
                                          const std::function<bool()>& stop_now);
     void build_block_jacobian();
@@ -284,6 +294,13 @@ class FlowSolver {
     bool record_surface_ = false;          // compute_residual records surface_pressure_
     std::vector<float> face_blocks_;       // block preconditioner: 2 x 25 per interior face
     std::vector<double> diagonal_inverse_; // and 25 per owned cell
+    std::vector<double> diagonal_fluxes_;  // krylov_first_order_jacobian: the diagonal's flux part
+    std::vector<double> product_input_;    // its product's input with the ghost cells
+    struct NewtonBuffers { // a Newton step's vectors, kept for the next (no page faults)
+        std::vector<double> base_state, base_primitives, base_residual, weight, rhs, correction, b;
+        GmresWorkspace krylov;
+    } newton_buffers_;
+    std::vector<double> lusgs_rhs_, lusgs_delta_; // an LU-SGS iteration's, kept likewise
     std::vector<Index> ilu_offsets_, ilu_columns_, ilu_faces_; // block ILU(0) pattern
     std::vector<float> ilu_values_;                            // and its L, U blocks
     bool block_jacobian_current_ = false;   // may serve this Newton step (see settings)

@@ -3,7 +3,9 @@
 // residual (with the unsteady BDF term). GMRES solves it matrix-free, each product
 // (dR/dU) v being a finite difference of two residuals with the limiter frozen at the
 // step's base state (so that R is differentiable), right-preconditioned by the LU-SGS
-// sweeps. Unknowns and equations are scaled by the free-stream values and the residual
+// sweeps or the block preconditioner; with krylov_operator first_order the products are
+// those of the block preconditioner's assembled first-order Jacobian instead (a defect
+// correction). Unknowns and equations are scaled by the free-stream values and the residual
 // by 1/V, so that the GMRES norm is the RMS of the scaled time derivative, the norm the
 // solver reports.
 #include "flow/flow_solver.hpp"
@@ -55,10 +57,18 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below,
     ++iterations_;
     compute_lusgs_diagonal(cfl);
 
-    const std::vector<double> base_state = state_, base_primitives = primitives_,
-                              base_residual = residual_;
+    // The step's vectors live in newton_buffers_: assigned, not allocated, at every Newton
+    // step (fresh allocations cost page faults: a third of a coupled missile step).
+    NewtonBuffers& buffers = newton_buffers_;
+    buffers.base_state = state_;
+    buffers.base_primitives = primitives_;
+    buffers.base_residual = residual_;
+    const std::vector<double>& base_state = buffers.base_state;
+    const std::vector<double>& base_primitives = buffers.base_primitives;
+    const std::vector<double>& base_residual = buffers.base_residual;
     const std::array<double, 5> scale = conservative_scales(settings_.freestream, settings_.gas);
-    std::vector<double> weight(owned * 5);
+    std::vector<double>& weight = buffers.weight;
+    weight.resize(owned * 5);
     for (std::size_t i = 0; i < owned; ++i)
         for (int k = 0; k < 5; ++k)
             weight[5 * i + k] = 1.0 / (mesh.cell_volume[i] * scale[k]);
@@ -90,7 +100,8 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below,
     }
     block_jacobian_current_ = block;
     newton_start_relative_ = report.relative;
-    std::vector<double> rhs(owned * 5);
+    std::vector<double>& rhs = buffers.rhs;
+    rhs.resize(owned * 5);
     auto precondition = [&](const std::vector<double>& in, std::vector<double>& correction) {
         for (std::size_t e = 0; e < in.size(); ++e)
             rhs[e] = in[e] / weight[e];
@@ -105,12 +116,21 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below,
 
     const bool frozen_before = limiter_frozen_;
     limiter_frozen_ = true; // R stays differentiable along the products
-    std::vector<double> correction;
+    std::vector<double>& correction = buffers.correction;
     const LinearOperator apply = [&](const std::vector<double>& in, std::vector<double>& out) {
         precondition(in, correction);
+        if (settings_.krylov_first_order_jacobian) {
+            first_order_jacobian_product(correction, out);
+            for (std::size_t e = 0; e < out.size(); ++e)
+                out[e] *= weight[e];
+            return;
+        }
         const double size = scaled_norm(correction.data());
-        out.assign(in.size(), 0.0);
-        if (size == 0.0) return;
+        out.resize(in.size()); // every entry is written below (no zero fill per product)
+        if (size == 0.0) {
+            std::fill(out.begin(), out.end(), 0.0);
+            return;
+        }
         // The usual sqrt(machine epsilon) step, but no entry may change by more than 1e-5
         // of its own value (a cell near vacuum behind the base would turn negative).
         double largest_ratio = 0.0;
@@ -127,11 +147,12 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below,
             out[e] = weight[e] * ((residual_[e] - base_residual[e]) / epsilon +
                                   pseudo_time_term_[e / 5] * correction[e]);
     };
-    std::vector<double> b(owned * 5);
+    std::vector<double>& b = buffers.b;
+    b.resize(owned * 5);
     for (std::size_t e = 0; e < b.size(); ++e)
         b[e] = -weight[e] * base_residual[e];
-    const GmresResult linear =
-        gmres(apply, inner, b, {settings_.krylov_iterations, settings_.krylov_tolerance});
+    const GmresResult linear = gmres(
+        apply, inner, b, {settings_.krylov_iterations, settings_.krylov_tolerance}, buffers.krylov);
     limiter_frozen_ = frozen_before;
     freeze_limiter_for_step();
 
@@ -156,7 +177,8 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below,
     residual_ = base_residual;
     primitives_ = base_primitives;
     check_state();
-    report.residual_evaluations = 1 + linear.iterations;
+    report.residual_evaluations =
+        1 + (settings_.krylov_first_order_jacobian ? 0 : linear.iterations);
     return report;
 }
 

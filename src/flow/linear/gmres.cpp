@@ -6,6 +6,13 @@ namespace spinflex {
 
 GmresResult gmres(const LinearOperator& apply, const InnerProduct& inner,
                   const std::vector<double>& b, const GmresSettings& settings) {
+    GmresWorkspace workspace;
+    return gmres(apply, inner, b, settings, workspace);
+}
+
+GmresResult gmres(const LinearOperator& apply, const InnerProduct& inner,
+                  const std::vector<double>& b, const GmresSettings& settings,
+                  GmresWorkspace& workspace) {
     const std::size_t n = b.size();
     const int m = std::max(1, settings.max_iterations);
     GmresResult result;
@@ -15,15 +22,17 @@ GmresResult gmres(const LinearOperator& apply, const InnerProduct& inner,
         result.relative_residual = 0.0;
         return result;
     }
-    std::vector<std::vector<double>> basis(1, b);
-    for (double& v : basis[0])
-        v /= beta;
+    std::vector<std::vector<double>>& basis = workspace.basis;
+    if (basis.size() < std::size_t(m) + 1) basis.resize(std::size_t(m) + 1);
+    basis[0].resize(n);
+    for (std::size_t e = 0; e < n; ++e)
+        basis[0][e] = b[e] / beta;
     // Hessenberg matrix column by column, reduced to triangular by Givens rotations.
     std::vector<std::vector<double>> h;
     std::vector<double> cosines, sines, g{beta};
     int k = 0;
     for (; k < m; ++k) {
-        std::vector<double> w(n);
+        std::vector<double>& w = basis[std::size_t(k) + 1];
         apply(basis[k], w);
         std::vector<double> column(k + 2, 0.0);
         for (int i = 0; i <= k; ++i) {
@@ -54,7 +63,6 @@ GmresResult gmres(const LinearOperator& apply, const InnerProduct& inner,
         }
         for (double& v : w)
             v /= next_norm;
-        basis.push_back(std::move(w));
     }
     result.iterations = k;
     // Back substitution of the k x k triangle, then y = sum of basis vectors.

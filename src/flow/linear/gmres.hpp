@@ -25,7 +25,17 @@ struct GmresResult {
 using LinearOperator = std::function<void(const std::vector<double>& in, std::vector<double>& out)>;
 using InnerProduct = std::function<double(const std::vector<double>&, const std::vector<double>&)>;
 
+// The Krylov basis, kept by a caller that solves many systems of one size: its vectors
+// are allocated (and their pages touched) once, not at every iteration. `apply` writes
+// every entry of its output, so the basis is never zero-filled.
+struct GmresWorkspace {
+    std::vector<std::vector<double>> basis;
+};
+
 // Solves (A M^-1) y = b; `apply` is A M^-1. Collective when `inner` is.
+GmresResult gmres(const LinearOperator& apply, const InnerProduct& inner,
+                  const std::vector<double>& b, const GmresSettings& settings,
+                  GmresWorkspace& workspace);
 GmresResult gmres(const LinearOperator& apply, const InnerProduct& inner,
                   const std::vector<double>& b, const GmresSettings& settings);
 
