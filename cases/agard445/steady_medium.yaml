@@ -16,12 +16,14 @@ numerics:
   first_order_iterations: 20
   freeze_limiter_after_orders: 1.5
   # LU-SGS alone stalls near 2.2 orders here (the transonic shock on the upper surface
-  # keeps moving); Newton-Krylov (GMRES, 20 iterations, preconditioned by the block
-  # ILU(0) factors of the first-order Roe Jacobian) converges 6 orders in about 50
-  # Newton steps (30 s on 2 ranks).
+  # keeps moving); implicit steps solved by GMRES (20 iterations, preconditioned by the
+  # block ILU(0) factors of the first-order Roe Jacobian) on that assembled Jacobian
+  # (krylov_operator: first_order) converge 6 orders in 89 steps, 112-152 s on 2 ranks;
+  # matrix-free Newton steps take 98, 260-289 s (docs/performance.md, session 12).
   pseudo_time_solver: newton_krylov
   krylov_iterations: 20
   krylov_tolerance: 0.05
+  krylov_operator: first_order
   preconditioner: block_ilu
 boundaries:
   wall: slip_wall
