@@ -465,24 +465,33 @@ TEST(FlowSolver, SodShockTubeWithDualTimeConvergesToTheExactSolution) {
 
 namespace {
 
+// How sod_with solves (the defaults: scalar preconditioner rebuilt every Newton step,
+// from U^n, matrix-free); the outputs, if given, receive the mean start residual over that
+// of U^n and the block Jacobian builds.
+struct SodOptions {
+    std::string preconditioner = "scalar";
+    bool extrapolate_start = false;
+    bool preconditioner_per_step = false;
+    int refresh_steps = 1;
+    bool first_order_operator = false;
+    double* start_relative = nullptr;
+    long long* jacobian_builds = nullptr;
+};
+
 // The Sod tube of `cells` cells integrated with dual time to t = 0.2 with the given
 // pseudo-time solver, each step converged `orders` orders; returns the global state.
 std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, int& most,
-                             const std::string& preconditioner = "scalar",
-                             bool extrapolate_start = false, double* start_relative = nullptr,
-                             bool preconditioner_per_step = false,
-                             long long* jacobian_builds = nullptr, int refresh_steps = 1,
-                             bool first_order_operator = false) {
+                             const SodOptions& options = {}) {
     DistributedMesh distributed = sod_tube(cells);
     FlowSettings settings = sod_settings();
-    settings.krylov_first_order_jacobian = first_order_operator;
-    settings.extrapolate_start = extrapolate_start;
-    settings.preconditioner_per_physical_step = preconditioner_per_step;
-    settings.preconditioner_refresh_steps = refresh_steps;
+    settings.krylov_first_order_jacobian = options.first_order_operator;
+    settings.extrapolate_start = options.extrapolate_start;
+    settings.preconditioner_per_physical_step = options.preconditioner_per_step;
+    settings.preconditioner_refresh_steps = options.refresh_steps;
     settings.pseudo_time_solver = pseudo;
     settings.krylov_iterations = 20;
     settings.krylov_tolerance = 1e-3;
-    settings.preconditioner = preconditioner;
+    settings.preconditioner = options.preconditioner;
     FlowSolver solver(world(), distributed, settings);
     start_sod(solver);
     const double dt = 0.2 / cells;
@@ -493,13 +502,13 @@ std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, 
         double relative = 1.0;
         while (sub < 400 && (relative = solver.iterate(1e3, std::pow(10.0, -orders)).relative) >=
                                 std::pow(10.0, -orders)) {
-            if (sub == 0 && start_relative) *start_relative += relative / cells;
+            if (sub == 0 && options.start_relative) *options.start_relative += relative / cells;
             ++sub;
         }
         most = std::max(most, sub);
         solver.end_physical_step();
     }
-    if (jacobian_builds) *jacobian_builds = solver.block_jacobian_builds();
+    if (options.jacobian_builds) *options.jacobian_builds = solver.block_jacobian_builds();
     return gather_global(distributed, solver.state(), 5);
 }
 
@@ -552,10 +561,12 @@ TEST(FlowSolver, AnExtrapolatedStartSolvesTheSameUnsteadyEquationsFromCloser) {
     // it from the extrapolation (averaged over the steps).
     int most_plain = 0, most_extrapolated = 0;
     double plain_start = 0.0, extrapolated_start = 0.0;
-    const auto plain = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_plain, "block_ilu",
-                                false, &plain_start);
+    const auto plain = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_plain,
+                                {.preconditioner = "block_ilu", .start_relative = &plain_start});
     const auto extrapolated = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_extrapolated,
-                                       "block_ilu", true, &extrapolated_start);
+                                       {.preconditioner = "block_ilu",
+                                        .extrapolate_start = true,
+                                        .start_relative = &extrapolated_start});
     char what[96];
     std::snprintf(what, sizeof what, "start residual / that of U^n %.3f (extrapolated) vs %.3f",
                   extrapolated_start, plain_start);
@@ -579,7 +590,8 @@ TEST(FlowSolver, NewtonKrylovAndLuSgsSolveTheSameUnsteadyEquations) {
     EXPECT_LT(most_newton, most_lusgs);
     // The block ILU preconditioner (exact first-order Roe Jacobian) changes the path only.
     int most_block = 0;
-    const auto block = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_block, "block_ilu");
+    const auto block = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_block,
+                                {.preconditioner = "block_ilu"});
     if (world().is_root())
         std::printf("[ info ] Sod, block preconditioner: at most %d Newton steps; differs by "
                     "%.2e\n",
@@ -599,8 +611,8 @@ TEST(FlowSolver, TheFirstOrderJacobianOperatorSolvesTheSameUnsteadyEquations) {
     // LU-SGS, 8 orders per step, to the remaining sub-iteration error.
     int most_lusgs = 0, most_defect = 0;
     const auto lusgs = sod_with(PseudoTimeSolver::lu_sgs, 60, 8.0, most_lusgs);
-    const auto defect = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_defect, "block_ilu",
-                                 false, nullptr, false, nullptr, 1, true);
+    const auto defect = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_defect,
+                                 {.preconditioner = "block_ilu", .first_order_operator = true});
     const std::string what = "LU-SGS at most " + std::to_string(most_lusgs) +
                              " iterations, first-order operator at most " +
                              std::to_string(most_defect);
@@ -616,10 +628,13 @@ namespace {
 // largest difference of the states (printed with the builds and Newton steps of each).
 double kept_against_fresh(int refresh_steps, long long& builds_fresh, long long& builds_kept) {
     int most_fresh = 0, most_kept = 0;
-    const auto fresh = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_fresh, "block_ilu",
-                                false, nullptr, false, &builds_fresh);
-    const auto kept = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_kept, "block_ilu",
-                               false, nullptr, true, &builds_kept, refresh_steps);
+    const auto fresh = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_fresh,
+                                {.preconditioner = "block_ilu", .jacobian_builds = &builds_fresh});
+    const auto kept = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_kept,
+                               {.preconditioner = "block_ilu",
+                                .preconditioner_per_step = true,
+                                .refresh_steps = refresh_steps,
+                                .jacobian_builds = &builds_kept});
     const std::string what = "factors rebuilt every Newton step (" + std::to_string(builds_fresh) +
                              " builds, at most " + std::to_string(most_fresh) +
                              " Newton steps) vs kept for " + std::to_string(refresh_steps) +

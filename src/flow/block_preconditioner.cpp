@@ -20,6 +20,17 @@ using Block = Block5;
 FlowVector as_flow_vector(const double* u) {
     return {u[0], u[1], u[2], u[3], u[4]};
 }
+
+// target += sign * (block x) for a row-major 5 x 5 block of float or double entries.
+template <class Entry>
+void add_block_product(const Entry* block, double sign, const double* x, double* target) {
+    for (int r = 0; r < 5; ++r) {
+        double a = 0.0;
+        for (int c = 0; c < 5; ++c)
+            a += double(block[5 * r + c]) * x[c];
+        target[r] += sign * a;
+    }
+}
 } // namespace
 
 void FlowSolver::build_block_jacobian() {
@@ -178,14 +189,7 @@ void FlowSolver::block_ilu_solve(const std::vector<double>& rhs, std::vector<dou
     const Index owned = distributed_.mesh.owned_cell_count;
     x = rhs;
     auto subtract = [&](Index p, Index j, double* target) {
-        const float* block = &ilu_values_[std::size_t(p) * 25];
-        const double* xj = &x[std::size_t(j) * 5];
-        for (int r = 0; r < 5; ++r) {
-            double a = 0.0;
-            for (int c = 0; c < 5; ++c)
-                a += double(block[5 * r + c]) * xj[c];
-            target[r] -= a;
-        }
+        add_block_product(&ilu_values_[std::size_t(p) * 25], -1.0, &x[std::size_t(j) * 5], target);
     };
     for (Index i = 0; i < owned; ++i) // L y = b (unit diagonal)
         for (Index p = ilu_offsets_[i]; p < ilu_offsets_[i + 1] && ilu_columns_[p] < i; ++p)
@@ -218,29 +222,22 @@ void FlowSolver::first_order_jacobian_product(const std::vector<double>& in,
     distributed_.cell_halo.exchange(product_input_, 5);
     const std::vector<double>& x = product_input_;
     out.resize(std::size_t(owned) * 5);
-    auto add_product = [](const auto* block, double sign, const double* xj, double* target) {
-        for (int r = 0; r < 5; ++r) {
-            double a = 0.0;
-            for (int c = 0; c < 5; ++c)
-                a += double(block[5 * r + c]) * xj[c];
-            target[r] += sign * a;
-        }
-    };
     for (Index i = 0; i < owned; ++i) {
         double* target = &out[std::size_t(i) * 5];
         const double* xi = &x[std::size_t(i) * 5];
         const double scalar = pseudo_time_term_[i] + unsteady * mesh.cell_volume[i];
         for (int r = 0; r < 5; ++r)
             target[r] = scalar * xi[r];
-        add_product(&diagonal_fluxes_[std::size_t(i) * 25], 1.0, xi, target);
+        add_block_product(&diagonal_fluxes_[std::size_t(i) * 25], 1.0, xi, target);
     }
     for (Index f = 0; f < mesh.interior_face_count; ++f) {
         const Index o = mesh.face_owner[f], j = mesh.face_neighbour[f];
         const float* blocks = &face_blocks_[std::size_t(f) * 50];
         // Row o, column j: +right; row j, column o: -left (see build_block_jacobian).
         if (o < owned)
-            add_product(blocks + 25, 1.0, &x[std::size_t(j) * 5], &out[std::size_t(o) * 5]);
-        if (j < owned) add_product(blocks, -1.0, &x[std::size_t(o) * 5], &out[std::size_t(j) * 5]);
+            add_block_product(blocks + 25, 1.0, &x[std::size_t(j) * 5], &out[std::size_t(o) * 5]);
+        if (j < owned)
+            add_block_product(blocks, -1.0, &x[std::size_t(o) * 5], &out[std::size_t(j) * 5]);
     }
 }
 
@@ -260,14 +257,7 @@ void FlowSolver::block_sgs_solve(const std::vector<double>& rhs, std::vector<dou
             if (j >= owned) continue;
             // Row i, column j: +right block if i owns the face, -left block otherwise.
             const float* block = &face_blocks_[std::size_t(f) * 50 + (owner ? 25 : 0)];
-            const double sign = owner ? 1.0 : -1.0;
-            const double* xj = &x[std::size_t(j) * 5];
-            for (int r = 0; r < 5; ++r) {
-                double a = 0.0;
-                for (int c = 0; c < 5; ++c)
-                    a += double(block[5 * r + c]) * xj[c];
-                sum[r] -= sign * a;
-            }
+            add_block_product(block, owner ? -1.0 : 1.0, &x[std::size_t(j) * 5], sum);
         }
         const double* inverse = &diagonal_inverse_[std::size_t(i) * 25];
         for (int r = 0; r < 5; ++r) {
