@@ -3,7 +3,9 @@
 # (a ratio, machine-independent), side by side in one invocation, 2 ranks, STEPS steps
 # from the steady flow (the first 10 are the start and are reported apart):
 #   missile (default): cases/missile/aeroelastic_spin_coarse.yaml (AUSM+ second order,
-#     Newton-Krylov + block ILU, 3 orders per step, 8 modes, eta_1(0) = 1, spinning);
+#     Newton-Krylov + block ILU in the streamwise order, 3.5 orders per step from the
+#     extrapolated start, 8 modes, eta_1(0) = 1, spinning), first the settings it
+#     replaced (partition_kept: the partition's order, 3 orders from U^n, kept K steps);
 #   --wing: cases/agard445/flutter_coarse.yaml (Roe, V_f = 0.342, 4 modes, 3 orders per
 #     step from the extrapolated start by GMRES on the assembled first-order Jacobian:
 #     reported last, as first_order_extrapolated_kept; the matrix-free variants before it
@@ -11,13 +13,13 @@
 # each with the case file's drop orders and GMRES, and numerics.preconditioner_refresh
 # newton_step, then physical_step, then physical_step kept for the case file's
 # preconditioner_refresh_steps (K), all from U^n, then the last two from the extrapolated
-# start (the missile's case file is kept_K_steps);
+# start (the missile's case file is extrapolated_kept_K_steps);
 # against bench_flow's LU-SGS iteration (second order, limiter active, the case's flux) on
 # the same mesh. Alternated REPEATS times; the best of each is reported.
 #   usage: scripts/bench-step.sh [--wing] [STEPS (default 30)] [REPEATS (default 2)]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
+if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
 wing=0
 if [ "${1:-}" = "--wing" ]; then wing=1; shift; fi
 steps=${1:-30}
@@ -53,9 +55,16 @@ if grep -q "^  krylov_operator: first_order" "$cases/$unsteady.yaml"; then
   matrix_free=(-e "/^  krylov_operator:/d" -e "s|^  krylov_tolerance: .*|  krylov_tolerance: 0.03|"
                -e "s|^  subiteration_drop_orders: .*|  subiteration_drop_orders: 3.5|")
 fi
+# A case file with the streamwise ILU (the missile's) is compared with the settings it
+# replaced first: the partition's order, 3 orders from U^n.
+if grep -q "^  ilu_ordering: streamwise" "$cases/$unsteady.yaml"; then
+  variants="partition_kept $variants"
+fi
 for variant in $variants; do
   own=("${matrix_free[@]}")
   [ "$variant" = first_order_extrapolated_kept ] && own=()
+  [ "$variant" = partition_kept ] && own=(-e "/^  ilu_ordering:/d" -e "/^  preconditioner_states:/d"
+                                        -e "s|^  subiteration_drop_orders: .*|  subiteration_drop_orders: 3|")
   sed "${own[@]}" -e "s|file: mesh/${name}_coarse.msh|file: $mesh|" -e "s|file: structure.yaml|file: $cases/structure.yaml|" \
       -e "s|file: ../../results/${name}_steady_coarse/${name}_steady_coarse_checkpoint.h5|file: $steady|" \
       -e "s|case: $unsteady_case|case: $variant|" -e "s|^  steps: [0-9]*|  steps: $steps|" -e "$every" \
@@ -65,7 +74,7 @@ for variant in $variants; do
   case $variant in
     newton_step) settings="preconditioner_refresh: newton_step" ;;
     physical_step) settings="preconditioner_refresh: physical_step" ;;
-    kept) settings="preconditioner_refresh: physical_step\n  preconditioner_refresh_steps: $kept" ;;
+    kept | partition_kept) settings="preconditioner_refresh: physical_step\n  preconditioner_refresh_steps: $kept" ;;
     extrapolated_physical_step) settings="preconditioner_refresh: physical_step\n  subiteration_start: extrapolated" ;;
     extrapolated_kept | first_order_extrapolated_kept) settings="preconditioner_refresh: physical_step\n  preconditioner_refresh_steps: $kept\n  subiteration_start: extrapolated" ;;
   esac

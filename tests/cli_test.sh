@@ -495,6 +495,18 @@ check_output "naming the valid ones" "$work/err.txt" "bad_flow.yaml:4: 'numerics
 sed -i -e 's/krylov_operator: jacobian}/krylov_operator: first_order}/' "$work/bad_flow.yaml"
 check "the first-order operator without a block preconditioner is refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
 check_output "saying what it needs" "$work/err.txt" "'numerics.krylov_operator': first_order uses the block preconditioner's Jacobian: it needs preconditioner block_ilu or block_sgs"
+sed -i -e 's/krylov_operator: first_order}/preconditioner: block_ilu, ilu_ordering: upstream}/' "$work/bad_flow.yaml"
+check "an unknown ILU ordering is refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
+check_output "naming the valid ones" "$work/err.txt" "bad_flow.yaml:4: 'numerics.ilu_ordering': unknown ordering 'upstream' (valid: partition, streamwise)"
+sed -i -e 's/preconditioner: block_ilu, ilu_ordering: upstream}/preconditioner: block_sgs, ilu_ordering: streamwise}/' "$work/bad_flow.yaml"
+check "a streamwise ILU without the ILU is refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
+check_output "saying what it needs" "$work/err.txt" "'numerics.ilu_ordering': orders the block ILU's elimination: it needs preconditioner block_ilu"
+sed -i -e 's/preconditioner: block_sgs, ilu_ordering: streamwise}/preconditioner_states: nodes}/' "$work/bad_flow.yaml"
+check "unknown preconditioner states are refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
+check_output "naming the valid ones" "$work/err.txt" "bad_flow.yaml:4: 'numerics.preconditioner_states': unknown states 'nodes' (valid: cells, faces)"
+sed -i -e 's/preconditioner_states: nodes}/preconditioner_states: faces}/' "$work/bad_flow.yaml"
+check "face states of the scalar preconditioner are refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
+check_output "saying what they need" "$work/err.txt" "'numerics.preconditioner_states': faces sets the block preconditioner's flux Jacobians: it needs preconditioner block_ilu or block_sgs"
 
 
 # Coupled aeroelastic runs on the tiny missile (15 034 cells), from its steady flow.
@@ -601,14 +613,15 @@ check "coupled restart: the same history, bit for bit" compare_histories "$work/
 for field in /fields/state /fields/state_n /components/structure/state /components/structure/hlm_rate /components/motion/eta /components/motion/eta_previous /components/modal_morph/mode_1 /components/modal_morph/fingerprint; do
   check "coupled restart: $field bit for bit" h5diff "$work/coupled/two/coupled_2_checkpoint.h5" "$work/coupled/first/coupled_second_checkpoint.h5" $field $field
 done
-# The block ILU built once per physical step (the missile's and the wing's case files): a
-# restart still continues bit for bit, the factors rebuilt where the straight run rebuilds.
-coupled_case kept_straight 4 "" kept_straight physical_step
-coupled_case kept_first 2 "" kept_first physical_step
+# The block ILU built once per physical step (the missile's and the wing's case files), in
+# the streamwise order (the missile's, of the undeformed mesh): a restart still continues
+# bit for bit, the factors rebuilt where the straight run rebuilds, in the same order.
+coupled_case kept_straight 4 "" kept_straight "physical_step, ilu_ordering: streamwise"
+coupled_case kept_first 2 "" kept_first "physical_step, ilu_ordering: streamwise"
 check "coupled missile, factors kept per step, 4 steps" "${mpirun[@]}" -np 2 "$spinflex" run "$work/kept_straight.yaml"
 check "and 2 steps" "${mpirun[@]}" -np 2 "$spinflex" run "$work/kept_first.yaml"
 cp "$work/coupled/kept_first/kept_first_history.h5" "$work/coupled/kept_first/kept_second_history.h5"
-coupled_case kept_second 4 "" kept_first physical_step
+coupled_case kept_second 4 "" kept_first "physical_step, ilu_ordering: streamwise"
 check "then 2 more after a restart" "${mpirun[@]}" -np 2 "$spinflex" run "$work/kept_second.yaml" --restart "$work/coupled/kept_first/kept_first_checkpoint.h5"
 check "the restart with kept factors: the same history, bit for bit" compare_histories "$work/coupled/kept_straight/kept_straight_history.h5" "$work/coupled/kept_first/kept_second_history.h5" 0
 check "and the same state, bit for bit" h5diff "$work/coupled/kept_straight/kept_straight_checkpoint.h5" "$work/coupled/kept_first/kept_second_checkpoint.h5" /fields/state /fields/state
@@ -750,13 +763,13 @@ sed -e "s|file: mesh/missile_coarse.msh|file: $meshes/missile_coarse.msh|" -e "s
     -e "s|steps: 5000|steps: 3|" -e "s|fields_every: 50|fields_every: 0|" -e "s|checkpoint_every: 250|checkpoint_every: 0|" \
     -e "s|directory: .*|directory: $work/spin_start_1|" "$here/cases/missile/aeroelastic_spin_coarse.yaml" > "$work/spin_start_1.yaml"
 check "the coupled spinning missile's start on 1 rank" "${mpirun[@]}" -np 1 "$spinflex" run "$work/spin_start_1.yaml"
-check "converges every step's 3 orders in at most 10 sub-iterations" /usr/bin/python3 -c "
+check "converges every step's 3.5 orders in at most 10 sub-iterations" /usr/bin/python3 -c "
 import h5py, sys
 f = h5py.File('$work/spin_start_1/missile_aeroelastic_spin_coarse_history.h5')
 c = f['/history'].attrs['columns'].decode().split(',')
 h = f['/history'][1:]
 its, orders = h[:, c.index('subiterations')], h[:, c.index('residual_drop_orders')]
 print('sub-iterations', list(its), 'orders', list(orders))
-sys.exit(0 if len(its) == 3 and its.max() <= 10 and orders.min() >= 3.0 else 1)"
+sys.exit(0 if len(its) == 3 and its.max() <= 10 and orders.min() >= 3.5 else 1)"
 echo "cli: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -474,6 +474,7 @@ struct SodOptions {
     bool preconditioner_per_step = false;
     int refresh_steps = 1;
     bool first_order_operator = false;
+    bool ilu_streamwise = false, face_states = false;
     double* start_relative = nullptr;
     long long* jacobian_builds = nullptr;
 };
@@ -488,6 +489,8 @@ std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, 
     settings.extrapolate_start = options.extrapolate_start;
     settings.preconditioner_per_physical_step = options.preconditioner_per_step;
     settings.preconditioner_refresh_steps = options.refresh_steps;
+    settings.ilu_streamwise = options.ilu_streamwise;
+    settings.preconditioner_face_states = options.face_states;
     settings.pseudo_time_solver = pseudo;
     settings.krylov_iterations = 20;
     settings.krylov_tolerance = 1e-3;
@@ -678,6 +681,94 @@ TEST(FlowSolver, ABlockPreconditionerKeptAcrossPhysicalStepsChangesThePathOnly) 
     EXPECT_LT(reported_difference(adaptive, fresh_jump, jump_what), 1e-6);
     EXPECT_GT(builds_adaptive, 2);  // rebuilt after the change
     EXPECT_LE(builds_adaptive, 17); // at most once per step, and only after it
+}
+
+TEST(FlowSolver, AStreamwiseBlockIluAtFaceStatesChangesThePathOnly) {
+    // ilu_ordering streamwise and preconditioner_states faces change the preconditioner
+    // only: the same BDF2 solution as LU-SGS, 8 orders per step. The tube's cells are
+    // numbered downstream first (reverse Cuthill-McKee from the upstream end), so the
+    // streamwise sequence (+x here: the fluid is at rest) is a true permutation of them.
+    int most_lusgs = 0, most_streamwise = 0;
+    const auto lusgs = sod_with(PseudoTimeSolver::lu_sgs, 60, 8.0, most_lusgs);
+    const auto streamwise =
+        sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_streamwise,
+                 {.preconditioner = "block_ilu", .ilu_streamwise = true, .face_states = true});
+    const std::string what = "LU-SGS at most " + std::to_string(most_lusgs) +
+                             " iterations, streamwise block ILU at face states at most " +
+                             std::to_string(most_streamwise) + " Newton steps";
+    EXPECT_LT(reported_difference(streamwise, lusgs, what), 1e-6);
+    EXPECT_LT(most_streamwise, most_lusgs);
+}
+
+namespace {
+// Newton steps on the first-order residual with GMRES(1) on its assembled Jacobian,
+// preconditioned by the block ILU: an exact Newton step if (and only if) the ILU solves
+// exactly. Ten BDF2 steps on a square of 12 x 12 cells (one layer) from the free stream
+// with a density bump, 6 orders each at a pseudo-time CFL of 1e12 (the blocks are floats:
+// below about 1e-7 even an exact Newton step gains only an order); returns the most
+// Newton steps a step took.
+int exact_newton_steps(const FlowSettings& base, bool streamwise) {
+    const std::string path = output_dir() + "/square_12.su2";
+    if (world().is_root()) test::write_box_su2(path, 12, 12, 1, 1.0, 1.0, 1.0 / 12);
+    world().barrier();
+    DistributedMesh distributed = distribute_mesh(world(), path);
+    FlowSettings settings = base;
+    settings.order = 1;
+    settings.pseudo_time_solver = PseudoTimeSolver::newton_krylov;
+    settings.preconditioner = "block_ilu";
+    settings.krylov_first_order_jacobian = true;
+    settings.krylov_iterations = 1;
+    settings.krylov_tolerance = 1e-12;
+    settings.ilu_streamwise = streamwise;
+    FlowSolver solver(world(), distributed, settings);
+    const Mesh& mesh = solver.mesh();
+    for (Index c = 0; c < mesh.cell_count(); ++c) {
+        const Vec3& x = mesh.cell_centroid[c];
+        Primitive q = settings.freestream;
+        q.density *=
+            1.0 + 0.3 * std::exp(-(std::pow(x.x - 0.3, 2) + std::pow(x.y - 0.7, 2)) / 0.02);
+        const FlowVector u = conservative(q, settings.gas);
+        std::copy(u.begin(), u.end(), &solver.state()[std::size_t(c) * 5]);
+    }
+    int most = 0;
+    for (int step = 0; step < 10; ++step) {
+        solver.begin_physical_step(0.01);
+        int sub = 0;
+        while (sub < 100 && solver.iterate(1e12, 1e-6).relative >= 1e-6)
+            ++sub;
+        most = std::max(most, sub);
+        solver.end_physical_step();
+    }
+    return most;
+}
+} // namespace
+
+TEST(FlowSolver, TheStreamwiseBlockIluIsExactForASupersonicFlow) {
+    // At Mach 3 along (1, -1, 0) every interior face of the square's grid (normals +-x,
+    // +-y: normal Mach 2.1) has an upwind flux of its upstream cell only, so the
+    // first-order Jacobian is block lower triangular in any order that follows x - y -
+    // the streamwise order - and block ILU(0) is then its exact LU: GMRES(1) solves each
+    // Newton step exactly and Newton converges quadratically (6 orders in 2 Newton steps:
+    // 1.6e-3, 1.4e-7). The partition's order (breadth-first from the least-x cell, the
+    // corner (0, 0), reversed) runs along x + y instead, across the flow: there the ILU
+    // drops fill and GMRES(1) solves approximately (about 1.5 orders per Newton step: 4-5).
+    // The ILU is rank-local, so across two ranks it is not exact: one rank only.
+    if (world().size() > 1) GTEST_SKIP() << "exact only within one rank's cells";
+    GasModel gas;
+    FlowSettings settings;
+    const double speed = 3.0 * std::sqrt(gas.gamma) / std::sqrt(2.0); // Mach 3, rho = p = 1
+    settings.freestream = {1.0, {speed, -speed, 0.0}, 1.0};
+    settings.flux = "roe";
+    settings.boundaries = {{"xmin", BoundaryKind::supersonic_inflow},
+                           {"xmax", BoundaryKind::supersonic_outflow},
+                           {"sides", BoundaryKind::farfield}};
+    const int streamwise = exact_newton_steps(settings, true);
+    const int partition = exact_newton_steps(settings, false);
+    std::printf("[ info ] GMRES(1) on the block ILU, Mach 3 across a square: at most %d "
+                "Newton steps per step in the streamwise order, %d in the partition's\n",
+                streamwise, partition);
+    EXPECT_LE(streamwise, 2);
+    EXPECT_GE(partition, 2 * streamwise);
 }
 
 TEST(FlowSolver, NewtonKrylovConvergesTheWedgeWithEveryPreconditioner) {

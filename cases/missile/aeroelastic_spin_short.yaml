@@ -27,6 +27,11 @@ numerics:
   preconditioner: block_ilu
   preconditioner_refresh: physical_step   # factors built once per step: the same step, less time
   preconditioner_refresh_steps: 5     # and kept for 5 steps: 10 % less time (docs/performance.md)
+  # The ILU eliminates the cells downstream (at M 2.5 the first-order Jacobian is then
+  # nearly triangular): 20-22 residual evaluations per step instead of 28, Q within 2e-5
+  # of converged steps (scripts/bench-step.sh; docs/performance.md).
+  ilu_ordering: streamwise
+  subiteration_start: extrapolated    # from 2 U^n - U^(n-1), the limiter of U^n
 boundaries:
   wall: slip_wall
   farfield: farfield
@@ -36,7 +41,7 @@ time:
   steps: 60                  # 12 ms: the demo (the whole run: aeroelastic_spin_coarse.yaml)
   cfl: 1000
   max_subiterations: 20
-  subiteration_drop_orders: 3
+  subiteration_drop_orders: 3.5     # (3 Newton steps; 2 leave a Q error that grows by steps)
 motion:
   type: spin                 # the one rigid motion: the mesh and the spinning-body terms
   spin_rate: 31.3            # rad/s about the body x axis, through the structure's centre of mass

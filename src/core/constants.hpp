@@ -6,7 +6,8 @@
 // "lateral" direction). Angular velocity omega is given in the body frame, rad/s.
 // Flow frame: at zero angle of attack and sideslip the free stream flows along +x (the
 // angle of attack turns it toward +z, the sideslip toward +y); the meshes' x axis is thus
-// streamwise, which the cells' locality order uses (partition/distributed_mesh.cpp).
+// streamwise, which the cells' locality order uses (partition/distributed_mesh.cpp), as
+// the streamwise block ILU does for a fluid at rest (src/flow/flow_solver.cpp).
 #pragma once
 
 namespace spinflex::constants {

@@ -10,7 +10,9 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace spinflex {
 
@@ -59,33 +61,45 @@ void FlowSolver::build_block_jacobian() {
                 block(r, k) = (f[r] - base[r]) / h;
         }
     };
+    // The blocks of the flux at the reconstructed face states (second order, if asked):
+    // d F(U_L, U_R) / d U_L stands for d F / d U_o, the gradients' part left out.
+    const bool face_states = settings_.preconditioner_face_states && second_order_;
     for (Index f = 0; f < mesh.face_count(); ++f) {
         const Index o = mesh.face_owner[f];
         const Vec3& n = face_unit_normal_[f];
         const double area = face_area_[f], speed = grid_speed(f);
         const double* uo = &state_[std::size_t(o) * 5];
+        const Vec3& x = mesh.face_centroid[f];
         if (f >= mesh.interior_face_count) {
             if (o >= owned) continue;
+            FlowVector inside = as_flow_vector(uo);
+            if (face_states) inside = conservative(reconstructed(o, x), gas);
             const BoundaryKind kind = boundary_of(mesh.face_marker[f]);
             auto flux_of = [&](const FlowVector& u) {
                 return boundary_flux(kind, primitive(u, gas), settings_.freestream, n, speed, flux_,
                                      gas);
             };
             Block block;
-            derivative(uo, flux_of(as_flow_vector(uo)), flux_of, block);
+            derivative(inside.data(), flux_of(inside), flux_of, block);
             diagonal[o] += block * area;
             continue;
         }
         const Index j = mesh.face_neighbour[f];
-        const double* uj = &state_[std::size_t(j) * 5];
-        const Primitive qo = primitive(uo, gas), qj = primitive(uj, gas);
+        FlowVector left_state = as_flow_vector(uo),
+                   right_state = as_flow_vector(&state_[std::size_t(j) * 5]);
+        if (face_states) {
+            left_state = conservative(reconstructed(o, x), gas);
+            right_state = conservative(reconstructed(j, x), gas);
+        }
+        const double *ul = left_state.data(), *ur = right_state.data();
+        const Primitive qo = primitive(ul, gas), qj = primitive(ur, gas);
         const FlowVector base = flux_(qo, qj, n, speed, gas); // one base flux for both sides
         Block left, right;
         derivative(
-            uo, base,
+            ul, base,
             [&](const FlowVector& u) { return flux_(primitive(u, gas), qj, n, speed, gas); }, left);
         derivative(
-            uj, base,
+            ur, base,
             [&](const FlowVector& u) { return flux_(qo, primitive(u, gas), n, speed, gas); },
             right);
         left *= area, right *= area;
@@ -117,58 +131,80 @@ void FlowSolver::build_block_jacobian() {
     }
 }
 
-// Block ILU(0) on the face graph of the owned cells (in their reverse Cuthill-McKee
-// order): row i holds L_ik (k < i) and U_ij (j > i) as float, U_ii^-1 as double.
+// The order in which the block ILU eliminates the owned cells: theirs (the partition's
+// reverse Cuthill-McKee), or streamwise - by the centroid's distance along the free
+// stream in the geometry the solver was made with, so that a restart factors alike.
+// Streamwise, a supersonic first-order upwind Jacobian is nearly block lower triangular
+// (a face's flux depends on its upstream cell), and ILU(0) then nearly its exact LU.
+void FlowSolver::set_ilu_sequence() {
+    const Index owned = distributed_.mesh.owned_cell_count;
+    ilu_sequence_.resize(owned);
+    std::iota(ilu_sequence_.begin(), ilu_sequence_.end(), Index(0));
+    if (settings_.ilu_streamwise)
+        std::stable_sort(ilu_sequence_.begin(), ilu_sequence_.end(), [&](Index a, Index b) {
+            return ilu_streamwise_key_[a] < ilu_streamwise_key_[b];
+        });
+    ilu_position_.resize(owned);
+    for (Index p = 0; p < owned; ++p)
+        ilu_position_[ilu_sequence_[p]] = p;
+}
+
+// Block ILU(0) on the face graph of the owned cells, stored and eliminated in the order
+// of ilu_sequence_ (contiguous in memory, for the solve's sweeps): row p (the cell
+// ilu_sequence_[p]) holds L_pk (k < p) and U_pj (j > p) as float, columns as positions,
+// and diagonal_inverse_ U_pp^-1 as double.
 void FlowSolver::factor_block_ilu(const std::vector<Block5>& diagonal) {
     const Mesh& mesh = distributed_.mesh;
     const Index owned = mesh.owned_cell_count;
     if (ilu_offsets_.size() != std::size_t(owned) + 1) { // the pattern: once per mesh
+        set_ilu_sequence();
         ilu_offsets_.assign(1, 0);
         ilu_columns_.clear();
         ilu_faces_.clear();
-        std::vector<std::pair<Index, Index>> row;
-        for (Index i = 0; i < owned; ++i) {
+        std::vector<std::pair<Index, Index>> row; // (position, face)
+        for (Index i : ilu_sequence_) {
             row.clear();
             for (Index f : mesh.faces_of_cell(i)) {
                 if (f >= mesh.interior_face_count) continue;
                 const Index j =
                     mesh.face_owner[f] == i ? mesh.face_neighbour[f] : mesh.face_owner[f];
-                if (j < owned) row.push_back({j, f});
+                if (j < owned) row.push_back({ilu_position_[j], f});
             }
             std::sort(row.begin(), row.end());
-            for (const auto& [j, f] : row)
-                ilu_columns_.push_back(j), ilu_faces_.push_back(f);
+            for (const auto& [position, f] : row)
+                ilu_columns_.push_back(position), ilu_faces_.push_back(f);
             ilu_offsets_.push_back(Index(ilu_columns_.size()));
         }
     }
     ilu_values_.resize(ilu_columns_.size() * 25);
-    // Working copy of a row in double; A_ij from the face blocks.
+    // Working copy of a row in double; A_pj from the face blocks.
     std::vector<Block> values;
-    for (Index i = 0; i < owned; ++i) {
-        const Index begin = ilu_offsets_[i], end = ilu_offsets_[i + 1];
+    for (Index p = 0; p < owned; ++p) {
+        const Index i = ilu_sequence_[p];
+        const Index begin = ilu_offsets_[p], end = ilu_offsets_[p + 1];
         values.resize(std::size_t(end - begin));
-        for (Index p = begin; p < end; ++p) {
-            const Index f = ilu_faces_[p];
+        for (Index e = begin; e < end; ++e) {
+            const Index f = ilu_faces_[e];
             const bool owner = mesh.face_owner[f] == i;
             const float* block = &face_blocks_[std::size_t(f) * 50 + (owner ? 25 : 0)];
-            for (int e = 0; e < 25; ++e)
-                values[p - begin].data()[e] = (owner ? 1.0 : -1.0) * double(block[e]);
+            for (int c = 0; c < 25; ++c)
+                values[e - begin].data()[c] = (owner ? 1.0 : -1.0) * double(block[c]);
         }
         Block pivot = diagonal[i];
-        for (Index p = begin; p < end; ++p) {
-            const Index k = ilu_columns_[p];
-            if (k >= i) break;
-            // L_ik = A_ik U_kk^-1; then A_ij -= L_ik U_kj for the j > k of row k in row i.
+        for (Index e = begin; e < end; ++e) {
+            const Index k = ilu_columns_[e];
+            if (k >= p) break;
+            // L_pk = A_pk U_kk^-1; then A_pj -= L_pk U_kj for the j > k of row k in row p.
             const Eigen::Map<const Block> inverse_kk(&diagonal_inverse_[std::size_t(k) * 25]);
-            values[p - begin] = values[p - begin] * inverse_kk;
-            const Block& l = values[p - begin];
+            values[e - begin] = values[e - begin] * inverse_kk;
+            const Block& l = values[e - begin];
             for (Index q = ilu_offsets_[k]; q < ilu_offsets_[k + 1]; ++q) {
                 const Index j = ilu_columns_[q];
                 if (j <= k) continue;
                 Block u;
-                for (int e = 0; e < 25; ++e)
-                    u.data()[e] = double(ilu_values_[std::size_t(q) * 25 + e]);
-                if (j == i) {
+                for (int c = 0; c < 25; ++c)
+                    u.data()[c] = double(ilu_values_[std::size_t(q) * 25 + c]);
+                if (j == p) {
                     pivot -= l * u;
                     continue;
                 }
@@ -177,37 +213,43 @@ void FlowSolver::factor_block_ilu(const std::vector<Block5>& diagonal) {
             }
         }
         const Block inverse = pivot.inverse();
-        for (int e = 0; e < 25; ++e)
-            diagonal_inverse_[std::size_t(i) * 25 + e] = inverse.data()[e];
-        for (Index p = begin; p < end; ++p)
-            for (int e = 0; e < 25; ++e)
-                ilu_values_[std::size_t(p) * 25 + e] = float(values[p - begin].data()[e]);
+        for (int c = 0; c < 25; ++c)
+            diagonal_inverse_[std::size_t(p) * 25 + c] = inverse.data()[c];
+        for (Index e = begin; e < end; ++e)
+            for (int c = 0; c < 25; ++c)
+                ilu_values_[std::size_t(e) * 25 + c] = float(values[e - begin].data()[c]);
     }
 }
 
-void FlowSolver::block_ilu_solve(const std::vector<double>& rhs, std::vector<double>& x) const {
+void FlowSolver::block_ilu_solve(const std::vector<double>& rhs, std::vector<double>& x) {
     const Index owned = distributed_.mesh.owned_cell_count;
-    x = rhs;
-    auto subtract = [&](Index p, Index j, double* target) {
-        add_block_product(&ilu_values_[std::size_t(p) * 25], -1.0, &x[std::size_t(j) * 5], target);
+    std::vector<double>& y = ilu_work_; // in the factors' order
+    y.resize(std::size_t(owned) * 5);
+    for (Index p = 0; p < owned; ++p)
+        std::copy_n(&rhs[std::size_t(ilu_sequence_[p]) * 5], 5, &y[std::size_t(p) * 5]);
+    auto subtract = [&](Index e, double* target) {
+        add_block_product(&ilu_values_[std::size_t(e) * 25], -1.0,
+                          &y[std::size_t(ilu_columns_[e]) * 5], target);
     };
-    for (Index i = 0; i < owned; ++i) // L y = b (unit diagonal)
-        for (Index p = ilu_offsets_[i]; p < ilu_offsets_[i + 1] && ilu_columns_[p] < i; ++p)
-            subtract(p, ilu_columns_[p], &x[std::size_t(i) * 5]);
-    for (Index i = owned - 1; i >= 0; --i) { // U x = y
-        double* xi = &x[std::size_t(i) * 5];
-        for (Index p = ilu_offsets_[i]; p < ilu_offsets_[i + 1]; ++p)
-            if (ilu_columns_[p] > i) subtract(p, ilu_columns_[p], xi);
-        const double* inverse = &diagonal_inverse_[std::size_t(i) * 25];
-        double y[5];
+    for (Index p = 0; p < owned; ++p) // L z = b (unit diagonal)
+        for (Index e = ilu_offsets_[p]; e < ilu_offsets_[p + 1] && ilu_columns_[e] < p; ++e)
+            subtract(e, &y[std::size_t(p) * 5]);
+    for (Index p = owned - 1; p >= 0; --p) { // U y = z
+        double* yp = &y[std::size_t(p) * 5];
+        for (Index e = ilu_offsets_[p]; e < ilu_offsets_[p + 1]; ++e)
+            if (ilu_columns_[e] > p) subtract(e, yp);
+        const double* inverse = &diagonal_inverse_[std::size_t(p) * 25];
+        double solved[5];
         for (int r = 0; r < 5; ++r) {
-            y[r] = 0.0;
+            solved[r] = 0.0;
             for (int c = 0; c < 5; ++c)
-                y[r] += inverse[5 * r + c] * xi[c];
+                solved[r] += inverse[5 * r + c] * yp[c];
         }
-        for (int r = 0; r < 5; ++r)
-            xi[r] = y[r];
+        std::copy_n(solved, 5, yp);
     }
+    x.resize(std::size_t(owned) * 5);
+    for (Index p = 0; p < owned; ++p)
+        std::copy_n(&y[std::size_t(p) * 5], 5, &x[std::size_t(ilu_sequence_[p]) * 5]);
 }
 
 // out = (V/dtau + 1.5 V/dt + dR1/dU) in over the owned cells, with the face blocks of the

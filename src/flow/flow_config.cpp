@@ -186,6 +186,8 @@ FlowCase read_flow_case(const ConfigSection& root) {
                              "preconditioner",
                              "preconditioner_refresh",
                              "preconditioner_refresh_steps",
+                             "ilu_ordering",
+                             "preconditioner_states",
                              "max_mach",
                              "subiteration_start",
                              "limiter_refreeze_tolerance",
@@ -273,6 +275,23 @@ FlowCase read_flow_case(const ConfigSection& root) {
             numerics.fail("krylov_operator", "unknown operator '" + krylov_operator +
                                                  "' (valid: matrix_free, first_order)");
         flow.krylov_first_order_jacobian = krylov_operator == "first_order";
+        const std::string ilu_ordering = numerics.text("ilu_ordering", "partition");
+        if (ilu_ordering != "partition" && ilu_ordering != "streamwise")
+            numerics.fail("ilu_ordering",
+                          "unknown ordering '" + ilu_ordering + "' (valid: partition, streamwise)");
+        flow.ilu_streamwise = ilu_ordering == "streamwise";
+        if (flow.ilu_streamwise && flow.preconditioner != "block_ilu")
+            numerics.fail("ilu_ordering", "orders the block ILU's elimination: it needs "
+                                          "preconditioner block_ilu");
+        const std::string states = numerics.text("preconditioner_states", "cells");
+        if (states != "cells" && states != "faces")
+            numerics.fail("preconditioner_states",
+                          "unknown states '" + states + "' (valid: cells, faces)");
+        flow.preconditioner_face_states = states == "faces";
+        if (flow.preconditioner_face_states && flow.preconditioner == "scalar")
+            numerics.fail("preconditioner_states",
+                          "faces sets the block preconditioner's flux Jacobians: it needs "
+                          "preconditioner block_ilu or block_sgs");
         if (flow.krylov_first_order_jacobian && flow.preconditioner == "scalar")
             numerics.fail("krylov_operator",
                           "first_order uses the block preconditioner's Jacobian: it needs "

@@ -47,6 +47,15 @@ FlowSolver::FlowSolver(const Communicator& communicator, DistributedMesh& distri
     volume_at_positions_ = volume_n_ = mesh.cell_volume;
     update_geometry_caches();
     set_uniform(inf);
+    if (!settings_.ilu_streamwise) return;
+    // Streamwise: along the free stream, or +x (core/constants.hpp) for a fluid at rest;
+    // of the geometry made with (the undeformed mesh), so that a restart factors alike.
+    const double speed_inf = norm(inf.velocity);
+    const Vec3 downstream =
+        speed_inf > 0.0 ? inf.velocity * (1.0 / speed_inf) : Vec3{1.0, 0.0, 0.0};
+    ilu_streamwise_key_.resize(mesh.owned_cell_count);
+    for (Index i = 0; i < mesh.owned_cell_count; ++i)
+        ilu_streamwise_key_[i] = dot(mesh.cell_centroid[i], downstream);
 }
 
 void FlowSolver::update_geometry_caches() {
@@ -152,23 +161,26 @@ void FlowSolver::compute_gradients() {
     distributed_.cell_halo.exchange(gradients_, 15);
 }
 
+Primitive FlowSolver::reconstructed(Index cell, const Vec3& x) const {
+    const double* q = &primitives_[std::size_t(cell) * 5];
+    const double* g = &gradients_[std::size_t(cell) * 15];
+    const Vec3 d = x - distributed_.mesh.cell_centroid[cell];
+    double r[5];
+    for (int k = 0; k < 5; ++k)
+        r[k] = q[k] + g[3 * k] * d.x + g[3 * k + 1] * d.y + g[3 * k + 2] * d.z;
+    // Keep positivity (and finite values): first order at this face otherwise.
+    if (!(r[0] > 0.0) || !(r[4] > 0.0) || !std::isfinite(r[1] + r[2] + r[3]))
+        return to_primitive(q);
+    return to_primitive(r);
+}
+
 void FlowSolver::compute_residual() {
     const Mesh& mesh = distributed_.mesh;
     const Index owned = mesh.owned_cell_count;
     residual_.assign(std::size_t(owned) * 5, 0.0);
     const bool second = second_order_;
     auto reconstruct = [&](Index c, const Vec3& x) {
-        const double* q = &primitives_[std::size_t(c) * 5];
-        if (!second) return to_primitive(q);
-        const double* g = &gradients_[std::size_t(c) * 15];
-        const Vec3 d = x - mesh.cell_centroid[c];
-        double r[5];
-        for (int k = 0; k < 5; ++k)
-            r[k] = q[k] + g[3 * k] * d.x + g[3 * k + 1] * d.y + g[3 * k + 2] * d.z;
-        // Keep positivity (and finite values): first order at this face otherwise.
-        if (!(r[0] > 0.0) || !(r[4] > 0.0) || !std::isfinite(r[1] + r[2] + r[3]))
-            return to_primitive(q);
-        return to_primitive(r);
+        return second ? reconstructed(c, x) : to_primitive(&primitives_[std::size_t(c) * 5]);
     };
     for (Index f = 0; f < mesh.interior_face_count; ++f) {
         const Index o = mesh.face_owner[f], n = mesh.face_neighbour[f];

@@ -107,6 +107,12 @@ struct FlowSettings {
     // preconditioner (preconditioner_refresh) lags the operator too: measured harmless on
     // the AGARD wing, not on the missile, whose second-order steps it does not converge.
     bool krylov_first_order_jacobian = false;
+    // Block ILU: cells eliminated streamwise (true) or in the partition's order (false).
+    bool ilu_streamwise = false;
+    // Block preconditioners of second-order residuals: each face's flux Jacobian at the
+    // reconstructed face states (true: closer to the second-order Jacobian, the gradients'
+    // dependence left out) or at the two cells' states (false: the first-order Jacobian).
+    bool preconditioner_face_states = false;
     // Pseudo-iterations run first order before second order starts (a robust start from
     // a uniform flow, e.g. behind the missile's blunt base).
     int first_order_iterations = 0;
@@ -252,6 +258,9 @@ class FlowSolver {
     void compute_gradients();
     void wang_epsilons(double* epsilon) const;
     void compute_residual(); // residual_ of the owned cells (spatial + unsteady terms)
+    // The second-order (limited) primitive state of a cell at the point x, or the cell's
+    // own where that is not positive.
+    Primitive reconstructed(Index cell, const Vec3& x) const;
     void compute_spectral_radii();
     void spatial_residual(bool second_order);
     bool second_order_now() const;
@@ -265,8 +274,9 @@ class FlowSolver {
                                          const std::function<bool()>& stop_now);
     void build_block_jacobian();
     void block_sgs_solve(const std::vector<double>& rhs, std::vector<double>& x, int sweeps) const;
+    void set_ilu_sequence();
     void factor_block_ilu(const std::vector<Block5>& diagonal);
-    void block_ilu_solve(const std::vector<double>& rhs, std::vector<double>& x) const;
+    void block_ilu_solve(const std::vector<double>& rhs, std::vector<double>& x);
     void freeze_limiter_for_step();
     int start_from_extrapolation();
     BoundaryKind boundary_of(Index marker) const;
@@ -303,9 +313,12 @@ class FlowSolver {
     std::vector<double> lusgs_rhs_, lusgs_delta_; // an LU-SGS iteration's, kept likewise
     std::vector<Index> ilu_offsets_, ilu_columns_, ilu_faces_; // block ILU(0) pattern
     std::vector<float> ilu_values_;                            // and its L, U blocks
-    bool block_jacobian_current_ = false;   // may serve this Newton step (see settings)
-    bool block_jacobian_inherited_ = false; // built in an earlier physical step
-    double newton_start_relative_ = -1.0;   // this step's last Newton step's start residual
+    std::vector<Index> ilu_sequence_, ilu_position_; // elimination order: cells, positions
+    std::vector<double> ilu_streamwise_key_;         // m, centroid along the free stream
+    std::vector<double> ilu_work_;                   // the solve's vector, in sequence order
+    bool block_jacobian_current_ = false;            // may serve this Newton step (see settings)
+    bool block_jacobian_inherited_ = false;          // built in an earlier physical step
+    double newton_start_relative_ = -1.0; // this step's last Newton step's start residual
     bool limiter_frozen_ = false, second_order_ = false;
     long long iterations_ = 0;
     double reference_residual_ = -1.0, first_residual_ = -1.0;
