@@ -131,22 +131,24 @@ void FlowSolver::build_block_jacobian() {
     }
 }
 
-// The order in which the block ILU eliminates the owned cells: theirs (the partition's
-// reverse Cuthill-McKee), or streamwise - by the centroid's distance along the free
-// stream in the geometry the solver was made with, so that a restart factors alike.
-// Streamwise, a supersonic first-order upwind Jacobian is nearly block lower triangular
+// The streamwise order of the block ILU's elimination: the owned cells by the centroid's
+// distance along the free stream (+x for a fluid at rest, core/constants.hpp), of the
+// geometry the solver is made with (the undeformed mesh), so that a restart factors
+// alike. In it a supersonic first-order upwind Jacobian is nearly block lower triangular
 // (a face's flux depends on its upstream cell), and ILU(0) then nearly its exact LU.
-void FlowSolver::set_ilu_sequence() {
-    const Index owned = distributed_.mesh.owned_cell_count;
-    ilu_sequence_.resize(owned);
+// Without it the ILU keeps the cells' own order (the partition's reverse Cuthill-McKee).
+void FlowSolver::set_streamwise_ilu_sequence() {
+    const Mesh& mesh = distributed_.mesh;
+    const Vec3& velocity = settings_.freestream.velocity;
+    const double speed = norm(velocity);
+    const Vec3 downstream = speed > 0.0 ? velocity * (1.0 / speed) : Vec3{1.0, 0.0, 0.0};
+    std::vector<double> distance(mesh.owned_cell_count);
+    for (Index i = 0; i < mesh.owned_cell_count; ++i)
+        distance[i] = dot(mesh.cell_centroid[i], downstream);
+    ilu_sequence_.resize(mesh.owned_cell_count);
     std::iota(ilu_sequence_.begin(), ilu_sequence_.end(), Index(0));
-    if (settings_.ilu_streamwise)
-        std::stable_sort(ilu_sequence_.begin(), ilu_sequence_.end(), [&](Index a, Index b) {
-            return ilu_streamwise_key_[a] < ilu_streamwise_key_[b];
-        });
-    ilu_position_.resize(owned);
-    for (Index p = 0; p < owned; ++p)
-        ilu_position_[ilu_sequence_[p]] = p;
+    std::stable_sort(ilu_sequence_.begin(), ilu_sequence_.end(),
+                     [&](Index a, Index b) { return distance[a] < distance[b]; });
 }
 
 // Block ILU(0) on the face graph of the owned cells, stored and eliminated in the order
@@ -157,7 +159,13 @@ void FlowSolver::factor_block_ilu(const std::vector<Block5>& diagonal) {
     const Mesh& mesh = distributed_.mesh;
     const Index owned = mesh.owned_cell_count;
     if (ilu_offsets_.size() != std::size_t(owned) + 1) { // the pattern: once per mesh
-        set_ilu_sequence();
+        if (ilu_sequence_.empty()) {                     // the cells' own order
+            ilu_sequence_.resize(owned);
+            std::iota(ilu_sequence_.begin(), ilu_sequence_.end(), Index(0));
+        }
+        std::vector<Index> position(owned); // of each cell in the sequence
+        for (Index p = 0; p < owned; ++p)
+            position[ilu_sequence_[p]] = p;
         ilu_offsets_.assign(1, 0);
         ilu_columns_.clear();
         ilu_faces_.clear();
@@ -168,7 +176,7 @@ void FlowSolver::factor_block_ilu(const std::vector<Block5>& diagonal) {
                 if (f >= mesh.interior_face_count) continue;
                 const Index j =
                     mesh.face_owner[f] == i ? mesh.face_neighbour[f] : mesh.face_owner[f];
-                if (j < owned) row.push_back({ilu_position_[j], f});
+                if (j < owned) row.push_back({position[j], f});
             }
             std::sort(row.begin(), row.end());
             for (const auto& [position, f] : row)

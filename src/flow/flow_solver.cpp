@@ -47,15 +47,7 @@ FlowSolver::FlowSolver(const Communicator& communicator, DistributedMesh& distri
     volume_at_positions_ = volume_n_ = mesh.cell_volume;
     update_geometry_caches();
     set_uniform(inf);
-    if (!settings_.ilu_streamwise) return;
-    // Streamwise: along the free stream, or +x (core/constants.hpp) for a fluid at rest;
-    // of the geometry made with (the undeformed mesh), so that a restart factors alike.
-    const double speed_inf = norm(inf.velocity);
-    const Vec3 downstream =
-        speed_inf > 0.0 ? inf.velocity * (1.0 / speed_inf) : Vec3{1.0, 0.0, 0.0};
-    ilu_streamwise_key_.resize(mesh.owned_cell_count);
-    for (Index i = 0; i < mesh.owned_cell_count; ++i)
-        ilu_streamwise_key_[i] = dot(mesh.cell_centroid[i], downstream);
+    if (settings_.ilu_streamwise) set_streamwise_ilu_sequence();
 }
 
 void FlowSolver::update_geometry_caches() {

@@ -274,7 +274,7 @@ class FlowSolver {
                                          const std::function<bool()>& stop_now);
     void build_block_jacobian();
     void block_sgs_solve(const std::vector<double>& rhs, std::vector<double>& x, int sweeps) const;
-    void set_ilu_sequence();
+    void set_streamwise_ilu_sequence();
     void factor_block_ilu(const std::vector<Block5>& diagonal);
     void block_ilu_solve(const std::vector<double>& rhs, std::vector<double>& x);
     void freeze_limiter_for_step();
@@ -313,12 +313,11 @@ class FlowSolver {
     std::vector<double> lusgs_rhs_, lusgs_delta_; // an LU-SGS iteration's, kept likewise
     std::vector<Index> ilu_offsets_, ilu_columns_, ilu_faces_; // block ILU(0) pattern
     std::vector<float> ilu_values_;                            // and its L, U blocks
-    std::vector<Index> ilu_sequence_, ilu_position_; // elimination order: cells, positions
-    std::vector<double> ilu_streamwise_key_;         // m, centroid along the free stream
-    std::vector<double> ilu_work_;                   // the solve's vector, in sequence order
-    bool block_jacobian_current_ = false;            // may serve this Newton step (see settings)
-    bool block_jacobian_inherited_ = false;          // built in an earlier physical step
-    double newton_start_relative_ = -1.0; // this step's last Newton step's start residual
+    std::vector<Index> ilu_sequence_;       // the cells in the order of elimination
+    std::vector<double> ilu_work_;          // the solve's vector, in that order
+    bool block_jacobian_current_ = false;   // may serve this Newton step (see settings)
+    bool block_jacobian_inherited_ = false; // built in an earlier physical step
+    double newton_start_relative_ = -1.0;   // this step's last Newton step's start residual
     bool limiter_frozen_ = false, second_order_ = false;
     long long iterations_ = 0;
     double reference_residual_ = -1.0, first_residual_ = -1.0;
