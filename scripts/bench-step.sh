@@ -4,8 +4,10 @@
 # from the steady flow (the first 10 are the start and are reported apart):
 #   missile (default): cases/missile/aeroelastic_spin_coarse.yaml (AUSM+ second order,
 #     Newton-Krylov + block ILU in the streamwise order, 3.5 orders per step from the
-#     extrapolated start, 8 modes, eta_1(0) = 1, spinning), first the settings it
-#     replaced (partition_kept: the partition's order, 3 orders from U^n, kept K steps);
+#     extrapolated start, 8 modes, eta_1(0) = 1, spinning; or 2 Newton steps once Q
+#     settles to 1e-4 at 2.75 orders: reported last, as extrapolated_kept_force_stop, the
+#     variants before it without that stop), first the settings it replaced
+#     (partition_kept: the partition's order, 3 orders from U^n, kept K steps);
 #   --wing: cases/agard445/flutter_coarse.yaml (Roe, V_f = 0.342, 4 modes, 3 orders per
 #     step from the extrapolated start by GMRES on the assembled first-order Jacobian:
 #     reported last, as first_order_extrapolated_kept; the matrix-free variants before it
@@ -19,7 +21,7 @@
 #   usage: scripts/bench-step.sh [--wing] [STEPS (default 30)] [REPEATS (default 2)]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
+if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
 wing=0
 if [ "${1:-}" = "--wing" ]; then wing=1; shift; fi
 steps=${1:-30}
@@ -60,10 +62,18 @@ fi
 if grep -q "^  ilu_ordering: streamwise" "$cases/$unsteady.yaml"; then
   variants="partition_kept $variants"
 fi
+# A case file that also stops on Q's change (the missile's) is its own last variant; the
+# variants before it stop on the residual alone.
+no_force_stop=()
+if grep -q "^  force_tolerance:" "$cases/$unsteady.yaml"; then
+  variants="$variants extrapolated_kept_force_stop"
+  no_force_stop=(-e "/^  force_tolerance:/d" -e "/^  force_stop_min_drop_orders:/d")
+fi
 for variant in $variants; do
-  own=("${matrix_free[@]}")
+  own=("${matrix_free[@]}" "${no_force_stop[@]}")
   [ "$variant" = first_order_extrapolated_kept ] && own=()
-  [ "$variant" = partition_kept ] && own=(-e "/^  ilu_ordering:/d" -e "/^  preconditioner_states:/d"
+  [ "$variant" = extrapolated_kept_force_stop ] && own=()
+  [ "$variant" = partition_kept ] && own=("${no_force_stop[@]}" -e "/^  ilu_ordering:/d" -e "/^  preconditioner_states:/d"
                                         -e "s|^  subiteration_drop_orders: .*|  subiteration_drop_orders: 3|")
   sed "${own[@]}" -e "s|file: mesh/${name}_coarse.msh|file: $mesh|" -e "s|file: structure.yaml|file: $cases/structure.yaml|" \
       -e "s|file: ../../results/${name}_steady_coarse/${name}_steady_coarse_checkpoint.h5|file: $steady|" \
@@ -76,7 +86,7 @@ for variant in $variants; do
     physical_step) settings="preconditioner_refresh: physical_step" ;;
     kept | partition_kept) settings="preconditioner_refresh: physical_step\n  preconditioner_refresh_steps: $kept" ;;
     extrapolated_physical_step) settings="preconditioner_refresh: physical_step\n  subiteration_start: extrapolated" ;;
-    extrapolated_kept | first_order_extrapolated_kept) settings="preconditioner_refresh: physical_step\n  preconditioner_refresh_steps: $kept\n  subiteration_start: extrapolated" ;;
+    extrapolated_kept | first_order_extrapolated_kept | extrapolated_kept_force_stop) settings="preconditioner_refresh: physical_step\n  preconditioner_refresh_steps: $kept\n  subiteration_start: extrapolated" ;;
   esac
   sed -i -e "s|^  preconditioner: block_ilu.*|  preconditioner: block_ilu\n  $settings|" "$work/$variant.yaml"
   grep -q "^  preconditioner_refresh: " "$work/$variant.yaml" || { echo "bench-step.sh: no block_ilu preconditioner in $work/$variant.yaml" >&2; exit 1; }

@@ -671,6 +671,12 @@ check_output "naming it" "$work/err.txt" "'aeroelastic.modes': mode 9 does not e
 sed -i 's/^aeroelastic: .*/aeroelastic: {release_at: 3}/' "$work/bad_eta.yaml"
 check "an unknown aeroelastic key is refused" expect_exit 1 "$spinflex" run "$work/bad_eta.yaml"
 check_output "naming the valid ones" "$work/err.txt" "bad_eta.yaml:7: unknown key 'aeroelastic.release_at' (valid keys: modes, initial_displacement"
+sed -i 's/^aeroelastic: .*/aeroelastic: {force_stop_min_drop_orders: 2}/' "$work/bad_eta.yaml"
+check "a residual floor for a stop on Q without that stop is refused" expect_exit 1 "$spinflex" run "$work/bad_eta.yaml"
+check_output "saying what it needs" "$work/err.txt" "bad_eta.yaml:7: 'aeroelastic.force_stop_min_drop_orders': needs force_tolerance (the stop it bounds)"
+sed -i 's/^aeroelastic: .*/aeroelastic: {force_tolerance: 1.0e-4, force_stop_min_drop_orders: 3}/' "$work/bad_eta.yaml"
+check "a residual floor at the residual's own stop is refused" expect_exit 1 "$spinflex" run "$work/bad_eta.yaml"
+check_output "naming that stop" "$work/err.txt" "'aeroelastic.force_stop_min_drop_orders': must be at least 0 and below time.subiteration_drop_orders (3), where the residual alone ends the sub-iterations"
 
 # The paper's start on the coarse missile, no spin: eta_1(0) = 1 (a large deflection of
 # mass-normalized modes: 0.118 m at the nose), 30 steps from the steady flow.
@@ -763,13 +769,15 @@ sed -e "s|file: mesh/missile_coarse.msh|file: $meshes/missile_coarse.msh|" -e "s
     -e "s|steps: 5000|steps: 3|" -e "s|fields_every: 50|fields_every: 0|" -e "s|checkpoint_every: 250|checkpoint_every: 0|" \
     -e "s|directory: .*|directory: $work/spin_start_1|" "$here/cases/missile/aeroelastic_spin_coarse.yaml" > "$work/spin_start_1.yaml"
 check "the coupled spinning missile's start on 1 rank" "${mpirun[@]}" -np 1 "$spinflex" run "$work/spin_start_1.yaml"
-check "converges every step's 3.5 orders in at most 10 sub-iterations" /usr/bin/python3 -c "
+check "converges every step (3.5 orders, or Q settled to 1e-4 at 2.75) in at most 10 sub-iterations" /usr/bin/python3 -c "
 import h5py, sys
 f = h5py.File('$work/spin_start_1/missile_aeroelastic_spin_coarse_history.h5')
 c = f['/history'].attrs['columns'].decode().split(',')
 h = f['/history'][1:]
 its, orders = h[:, c.index('subiterations')], h[:, c.index('residual_drop_orders')]
-print('sub-iterations', list(its), 'orders', list(orders))
-sys.exit(0 if len(its) == 3 and its.max() <= 10 and orders.min() >= 3.5 else 1)"
+settled = h[:, c.index('force_change')] <= 1e-4
+print('sub-iterations', list(its), 'orders', list(orders), 'Q settled', list(settled))
+done = (orders >= 3.5) | ((orders >= 2.75) & settled)
+sys.exit(0 if len(its) == 3 and its.max() <= 10 and done.all() else 1)"
 echo "cli: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -327,3 +327,36 @@ TEST(AeroelasticStep, HeldStructureMovesFromTheReleaseStep) {
     EXPECT_NE(run.parts.structure->state()[0], x0[0]);
     EXPECT_LT(run.parts.structure->state()[0], x0[0]); // it swings back from 0.2
 }
+
+TEST(AeroelasticStep, AStopOnQWaitsForItsResidualFloor) {
+    // force_tolerance 0.5 is met by the first sub-iteration's change of Q, far from a
+    // converged residual; force_stop_min_drop_orders holds such a stop back until the
+    // residual has dropped that far too (and still stops on Q, before the 12 orders).
+    auto steps = [](const std::string& floor) {
+        CoupledRun run(case_of("force_stop" + floor,
+                               missile_case("{type: none}",
+                                            "{modes: [1, 2], initial_displacement: [0.2, 0], "
+                                            "force_tolerance: 0.5" +
+                                                floor + "}",
+                                            1e-5,
+                                            "{flux: ausm_plus, order: 1, pseudo_time_solver: "
+                                            "lu_sgs}",
+                                            20)));
+        run.step->start();
+        std::vector<StepReport> reports;
+        for (int n = 0; n < 3; ++n)
+            reports.push_back(run.step->advance());
+        return reports;
+    };
+    const std::vector<StepReport> free = steps("");
+    const std::vector<StepReport> held = steps(", force_stop_min_drop_orders: 1.5");
+    for (std::size_t n = 0; n < free.size(); ++n) {
+        SCOPED_TRACE("step " + std::to_string(n + 1));
+        EXPECT_TRUE(free[n].force_converged);
+        EXPECT_LT(free[n].residual_drop_orders, 1.5); // else the floor is not tested
+        EXPECT_TRUE(held[n].force_converged);
+        EXPECT_GE(held[n].residual_drop_orders, 1.5);
+        EXPECT_GT(held[n].subiterations, free[n].subiterations);
+        EXPECT_LE(held[n].force_change, 0.5);
+    }
+}

@@ -46,6 +46,11 @@ motion:
 structure:
   file: structure.yaml
 aeroelastic:
+  # Or 2 Newton steps once Q changes by at most 1e-4 and the residual is 2.75 orders down
+  # (mid-run 15 residual evaluations per step instead of 21, Q and CX within 7e-5 of
+  # converged steps; without the 2.75 the axial force strayed 2e-4: docs/performance.md).
+  force_tolerance: 1.0e-4
+  force_stop_min_drop_orders: 2.75
   initial_displacement: [1, 0, 0, 0, 0, 0, 0, 0]   # eta_1(0) = 1, all eta'(0) = 0
   mesh_motion:
     basis: wendland_c2

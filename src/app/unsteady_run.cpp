@@ -525,10 +525,14 @@ int UnsteadyRun::run() {
     if (new_run_ && coupled_) record(StepReport{0, 0.0, 0, 0, 0.0, 0.0, false, initial_motion_});
     std::string stop = "";
     if (coupled_ && coupled_->aeroelastic.force_tolerance > 0) {
-        char text[64];
-        std::snprintf(text, sizeof text, ", or Q within %.1e",
-                      coupled_->aeroelastic.force_tolerance);
+        const AeroelasticSettings& a = coupled_->aeroelastic;
+        char text[96];
+        std::snprintf(text, sizeof text, ", or Q within %.1e", a.force_tolerance);
         stop = text;
+        if (a.force_stop_min_drop_orders > 0) {
+            std::snprintf(text, sizeof text, " once %g orders", a.force_stop_min_drop_orders);
+            stop += text;
+        }
     }
     log("[%8.2f s] unsteady run: %d steps of %.4g s, at most %d sub-iterations (%.1f orders%s), "
         "motion %s%s\n",

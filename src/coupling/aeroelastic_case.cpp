@@ -9,6 +9,12 @@
 namespace spinflex {
 namespace {
 
+std::string shortest(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
+}
+
 Eigen::VectorXd per_mode(const ConfigSection& section, const std::string& key, int modes,
                          const char* unit) {
     if (!section.has(key)) return Eigen::VectorXd::Zero(modes);
@@ -120,7 +126,7 @@ CoupledCase read_coupled_case(const ConfigSection& root, FlowCase& flow) {
     const ConfigSection section = root.section("aeroelastic");
     section.allow_only({"modes", "initial_displacement", "initial_velocity", "release_step",
                         "damping_ratio", "aerodynamics", "wall_marker", "force_tolerance",
-                        "mesh_motion"});
+                        "force_stop_min_drop_orders", "mesh_motion"});
     AeroelasticSettings& settings = result.aeroelastic;
     ModalModel& modal = result.structure.modal;
     settings.modes = modes_used(section, modal.mode_count());
@@ -141,6 +147,18 @@ CoupledCase read_coupled_case(const ConfigSection& root, FlowCase& flow) {
     settings.wall_marker = section.text("wall_marker", settings.wall_marker);
     settings.force_tolerance = section.number("force_tolerance", 0.0);
     if (settings.force_tolerance < 0) section.fail("force_tolerance", "must not be negative");
+    settings.force_stop_min_drop_orders = section.number("force_stop_min_drop_orders", 0.0);
+    if (section.has("force_stop_min_drop_orders")) {
+        if (!(settings.force_tolerance > 0))
+            section.fail("force_stop_min_drop_orders",
+                         "needs force_tolerance (the stop it bounds)");
+        if (!(settings.force_stop_min_drop_orders >= 0 &&
+              settings.force_stop_min_drop_orders < flow.time.subiteration_drop_orders))
+            section.fail("force_stop_min_drop_orders",
+                         "must be at least 0 and below time.subiteration_drop_orders (" +
+                             shortest(flow.time.subiteration_drop_orders) +
+                             "), where the residual alone ends the sub-iterations");
+    }
     settings.mesh_motion.wall_marker = settings.wall_marker;
     // Up to 4 support points per greedy iteration: each mode's morph is selected once, but
     // one point at a time took 22 s for the coarse missile's 8 modes (batches of 4: 6 s on

@@ -14,6 +14,9 @@
 //     force_tolerance: eps          also stop the sub-iterations when the generalized
 //                                   forces change by less than eps (relative to max |Q|)
 //                                   between two sub-iterations (default 0: residual only)
+//     force_stop_min_drop_orders: d  ... once the residual has dropped d orders too
+//                                   (default 0: no bound): Q settles in steps whose flow
+//                                   elsewhere (the axial force) has not
 //     mesh_motion: {basis, support_radius, tolerance, blend_inner, blend_outer,
 //                   static_markers, sliding_markers, min_volume_ratio, max_support_points,
 //                   selection_batch (greedy points per iteration, default 4)}
@@ -41,6 +44,7 @@ struct AeroelasticSettings {
     bool aerodynamics = true;
     std::string wall_marker = "wall";
     double force_tolerance = 0.0;
+    double force_stop_min_drop_orders = 0.0; // the stop on Q also needs this residual drop
     MeshMotionSettings mesh_motion;     // rbf, blends, markers; the rigid part is set by the run
     bool default_support_radius = true; // support radius from the wall's size
 };

@@ -126,14 +126,18 @@ StepReport AeroelasticStep::advance() {
     const double target = std::pow(10.0, -time_.subiteration_drop_orders);
     Eigen::VectorXd previous; // Q of the last evaluated sub-iteration state
     bool stopped_on_forces = false;
-    const std::function<bool()> forces_settled = [&]() {
+    // The residual a stop on Q needs (none by default: relative residuals above 1 too).
+    const double floor = settings_.force_stop_min_drop_orders > 0.0
+                             ? std::pow(10.0, -settings_.force_stop_min_drop_orders)
+                             : std::numeric_limits<double>::infinity();
+    const StopTest forces_settled = [&](const ResidualReport& residual) {
         const auto begin = Clock::now();
         const Eigen::VectorXd Q = measure_generalized_forces();
         bool settled = false;
         if (previous.size() > 0) {
             report.force_change = relative_change(Q, previous);
-            settled =
-                settings_.force_tolerance > 0.0 && report.force_change <= settings_.force_tolerance;
+            settled = settings_.force_tolerance > 0.0 && residual.relative <= floor &&
+                      report.force_change <= settings_.force_tolerance;
         }
         previous = Q;
         report.seconds_coupling += seconds_since(begin);
@@ -151,7 +155,7 @@ StepReport AeroelasticStep::advance() {
         // After the last sub-iteration only the residual is measured.
         const bool last = sub == max_subiterations;
         residual = flow_.iterate(cfl, last ? 1e300 : target,
-                                 modal_ && !last ? forces_settled : std::function<bool()>{});
+                                 modal_ && !last ? forces_settled : StopTest{});
         report.residual_evaluations += residual.residual_evaluations;
         if (residual.converged) break;
         if (interrupt)

@@ -283,8 +283,8 @@ ResidualReport FlowSolver::evaluate_residual(bool second_order) {
 }
 
 bool FlowSolver::stop_requested(ResidualReport& report, double stop_below,
-                                const std::function<bool()>& stop_now) const {
-    report.converged = report.relative < stop_below || (stop_now && stop_now());
+                                const StopTest& stop_now) const {
+    report.converged = report.relative < stop_below || (stop_now && stop_now(report));
     return report.converged;
 }
 
@@ -327,8 +327,7 @@ bool FlowSolver::newton_krylov_now() const {
     }
 }
 
-ResidualReport FlowSolver::iterate(double cfl, double stop_below,
-                                   const std::function<bool()>& stop_now) {
+ResidualReport FlowSolver::iterate(double cfl, double stop_below, const StopTest& stop_now) {
     if (newton_krylov_now()) return newton_krylov_iterate(cfl, stop_below, stop_now);
     ResidualReport report = evaluate_residual(second_order_now());
     if (stop_requested(report, stop_below, stop_now)) return report;

@@ -126,6 +126,10 @@ struct ResidualReport {
     bool second_order = false;    // the residual is that of the second-order scheme
 };
 
+// Asked by iterate with the residual of the state it starts from (after the residual and
+// the wall pressures of that state are formed; collective): true ends the iterations there.
+using StopTest = std::function<bool(const ResidualReport& residual)>;
+
 // A cell whose density or pressure became non-positive or not finite.
 class FlowDivergence : public Error {
   public:
@@ -164,11 +168,10 @@ class FlowSolver {
 
     // One pseudo-time iteration (steady, or a sub-iteration of the current physical
     // step): LU-SGS or a Newton-Krylov step. Returns the residual of the state it started
-    // from; when that is already below stop_below (relative), or when stop_now (called
-    // after the residual and the wall pressures of that state are formed, collective)
-    // returns true, the state is left as it is and the report says converged. Collective.
-    ResidualReport iterate(double cfl, double stop_below = 0.0,
-                           const std::function<bool()>& stop_now = {});
+    // from; when that is already below stop_below (relative), or when stop_now (see
+    // StopTest) returns true, the state is left as it is and the report says converged.
+    // Collective.
+    ResidualReport iterate(double cfl, double stop_below = 0.0, const StopTest& stop_now = {});
     // The next iteration is a Newton-Krylov step (else LU-SGS).
     bool newton_krylov_now() const;
     // One explicit forward-Euler step with local time steps (verification only).
@@ -270,8 +273,7 @@ class FlowSolver {
     void lusgs_solve(const double* state, const double* primitives, const std::vector<double>& rhs,
                      std::vector<double>& delta, bool nonlinear, int sweeps = 1) const;
     void first_order_jacobian_product(const std::vector<double>& in, std::vector<double>& out);
-    ResidualReport newton_krylov_iterate(double cfl, double stop_below,
-                                         const std::function<bool()>& stop_now);
+    ResidualReport newton_krylov_iterate(double cfl, double stop_below, const StopTest& stop_now);
     void build_block_jacobian();
     void block_sgs_solve(const std::vector<double>& rhs, std::vector<double>& x, int sweeps) const;
     void set_streamwise_ilu_sequence();
@@ -283,8 +285,7 @@ class FlowSolver {
     double grid_speed(Index face) const;
     ResidualReport measure();
     ResidualReport evaluate_residual(bool second_order);
-    bool stop_requested(ResidualReport& report, double stop_below,
-                        const std::function<bool()>& stop_now) const;
+    bool stop_requested(ResidualReport& report, double stop_below, const StopTest& stop_now) const;
     void limit_correction(const double* state, double* correction) const;
 
     const Communicator& communicator_;

@@ -47,7 +47,7 @@ std::array<double, 5> conservative_scales(const Primitive& freestream, const Gas
 } // namespace
 
 ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below,
-                                                 const std::function<bool()>& stop_now) {
+                                                 const StopTest& stop_now) {
     const Mesh& mesh = distributed_.mesh;
     const std::size_t owned = std::size_t(mesh.owned_cell_count);
     const bool second = second_order_now();
