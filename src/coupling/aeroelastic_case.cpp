@@ -9,12 +9,6 @@
 namespace spinflex {
 namespace {
 
-std::string shortest(double value) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", value);
-    return text;
-}
-
 Eigen::VectorXd per_mode(const ConfigSection& section, const std::string& key, int modes,
                          const char* unit) {
     if (!section.has(key)) return Eigen::VectorXd::Zero(modes);
@@ -153,11 +147,14 @@ CoupledCase read_coupled_case(const ConfigSection& root, FlowCase& flow) {
             section.fail("force_stop_min_drop_orders",
                          "needs force_tolerance (the stop it bounds)");
         if (!(settings.force_stop_min_drop_orders >= 0 &&
-              settings.force_stop_min_drop_orders < flow.time.subiteration_drop_orders))
-            section.fail("force_stop_min_drop_orders",
-                         "must be at least 0 and below time.subiteration_drop_orders (" +
-                             shortest(flow.time.subiteration_drop_orders) +
-                             "), where the residual alone ends the sub-iterations");
+              settings.force_stop_min_drop_orders < flow.time.subiteration_drop_orders)) {
+            char message[160];
+            std::snprintf(message, sizeof message,
+                          "must be at least 0 and below time.subiteration_drop_orders (%g), "
+                          "where the residual alone ends the sub-iterations",
+                          flow.time.subiteration_drop_orders);
+            section.fail("force_stop_min_drop_orders", message);
+        }
     }
     settings.mesh_motion.wall_marker = settings.wall_marker;
     // Up to 4 support points per greedy iteration: each mode's morph is selected once, but
