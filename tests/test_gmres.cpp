@@ -132,3 +132,31 @@ TEST(Gmres, AKeptWorkspaceGivesTheBitsOfAFreshSolveForAnySystem) {
         EXPECT_EQ(kept.relative_residual, fresh.relative_residual);
     }
 }
+
+TEST(Gmres, TheResidualEstimateStaysTrueOnAnIllConditionedOperator) {
+    // A normal matrix with eigenvalues over 8 orders (Q diag Q^T, Q orthogonal): the
+    // Krylov vectors become nearly dependent and each new vector loses most of its length
+    // to the projection. An orthogonalisation that loses the basis's orthogonality there
+    // (classical Gram-Schmidt in one pass: the Givens estimate then drifts from the true
+    // residual, 0.023 against 0.027 after 70 iterations) fails this; modified Gram-Schmidt
+    // keeps the two equal to round-off.
+    std::mt19937 random(17);
+    std::normal_distribution<double> g;
+    const int n = 80;
+    Eigen::MatrixXd G(n, n);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            G(i, j) = g(random);
+    const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(G).householderQ();
+    Eigen::VectorXd eigenvalues(n);
+    for (int i = 0; i < n; ++i)
+        eigenvalues[i] = std::pow(10.0, 8.0 * i / (n - 1));
+    const Eigen::MatrixXd A = Q * eigenvalues.asDiagonal() * Q.transpose();
+    Eigen::VectorXd b(n);
+    for (int i = 0; i < n; ++i)
+        b[i] = g(random);
+    const std::vector<double> rhs(b.data(), b.data() + n);
+    const GmresResult r = gmres(matrix_operator(A), dot_product, rhs, {70, 0.0});
+    const double actual = residual_of(A, r.solution, b);
+    EXPECT_NEAR(r.relative_residual, actual, 1e-8 + 1e-6 * actual) << r.iterations;
+}

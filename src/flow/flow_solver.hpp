@@ -308,7 +308,8 @@ class FlowSolver {
     std::vector<double> diagonal_fluxes_;  // krylov_first_order_jacobian: the diagonal's flux part
     std::vector<double> product_input_;    // its product's input with the ghost cells
     struct NewtonBuffers { // a Newton step's vectors, kept for the next (no page faults)
-        std::vector<double> base_state, base_primitives, base_residual, weight, rhs, correction, b;
+        std::vector<double> base_state, base_primitives, base_residual, weight, volume_scale, rhs,
+            correction, b;
         GmresWorkspace krylov;
     } newton_buffers_;
     std::vector<double> lusgs_rhs_, lusgs_delta_; // an LU-SGS iteration's, kept likewise
