@@ -168,6 +168,96 @@ void least_squares_gradients(const Mesh& mesh, const GradientStencil& stencil,
     }
 }
 
+namespace {
+// Venkatakrishnan's factor of the owned cells, the first four variables (rho, u, v, w) as
+// one Vector4 and p as a scalar: per face, d2 = g . (x_f - x_c) the unlimited change and d1
+// the room to the stencil's bound on that side; phi = ((d1^2 + eps^2) d2 + 2 d2^2 d1) /
+// ((d1^2 + 2 d2^2 + d1 d2 + eps^2) d2), the least over the faces (none where d2 = 0, 0
+// where phi is not finite). Lane by lane the operations of the scalar formula in its
+// order, so every clone gives the scalar code's bits; without branches on the data (the
+// sign of d2 is a coin toss from face to face: the branchy loop cost as much as a gradient
+// pass).
+[[gnu::always_inline]] inline void
+venkatakrishnan_pass(const Mesh& mesh, const std::vector<double>& scales, const double* reference,
+                     const double* q, const double* bounds, double* gradients, double* frozen) {
+    Vector4 reference4;
+    std::memcpy(&reference4, reference, sizeof reference4);
+    const Vector4 zero{}, one = zero + 1.0;
+    for (Index c = 0; c < mesh.owned_cell_count; ++c) {
+        double* g = &gradients[std::size_t(c) * 15];
+        const double* qc = &q[std::size_t(c) * 5];
+        const double* low = &bounds[std::size_t(c) * 10];
+        const double* high = low + 5;
+        Vector4 centre, least, largest;
+        std::memcpy(&centre, qc, sizeof centre);
+        std::memcpy(&least, low, sizeof least);
+        std::memcpy(&largest, high, sizeof largest);
+        const Vector4 gx{g[0], g[3], g[6], g[9]}, gy{g[1], g[4], g[7], g[10]},
+            gz{g[2], g[5], g[8], g[11]};
+        const Vector4 epsilon2 = scales[c] * reference4 * reference4;
+        const double epsilon2_p = scales[c] * reference[4] * reference[4];
+        Vector4 factor = one;
+        double factor_p = 1.0;
+        for (Index f : mesh.faces_of_cell(c)) {
+            const Vec3 d = mesh.face_centroid[f] - mesh.cell_centroid[c];
+            const Vector4 d2 = gx * d.x + gy * d.y + gz * d.z;
+            const Vector4 d1 = d2 > zero ? largest - centre : least - centre;
+            const Vector4 num = (d1 * d1 + epsilon2) * d2 + 2.0 * d2 * d2 * d1;
+            const Vector4 den = d1 * d1 + 2.0 * d2 * d2 + d1 * d2 + epsilon2;
+            Vector4 phi = num / (den * d2);
+            phi = d2 == zero ? one : phi; // nothing to limit on this face
+            const Vector4 clamped = phi < zero ? zero : phi;
+            const Vector4 lower = clamped < factor ? clamped : factor;
+            factor = phi - phi == zero ? lower : zero; // phi - phi is 0 only when phi is finite
+            const double d2_p = g[12] * d.x + g[13] * d.y + g[14] * d.z;
+            if (d2_p == 0.0) continue;
+            const double d1_p = d2_p > 0.0 ? high[4] - qc[4] : low[4] - qc[4];
+            const double num_p = (d1_p * d1_p + epsilon2_p) * d2_p + 2.0 * d2_p * d2_p * d1_p;
+            const double den_p = d1_p * d1_p + 2.0 * d2_p * d2_p + d1_p * d2_p + epsilon2_p;
+            const double phi_p = num_p / (den_p * d2_p);
+            factor_p = std::isfinite(phi_p) ? std::min(factor_p, std::max(phi_p, 0.0)) : 0.0;
+        }
+        for (int k = 0; k < 4; ++k)
+            for (int i = 0; i < 3; ++i)
+                g[3 * k + i] *= factor[k];
+        for (int i = 0; i < 3; ++i)
+            g[12 + i] *= factor_p;
+        if (frozen) {
+            for (int k = 0; k < 4; ++k)
+                frozen[std::size_t(c) * 5 + k] = factor[k];
+            frozen[std::size_t(c) * 5 + 4] = factor_p;
+        }
+    }
+}
+
+void barth_jespersen_pass(const Mesh& mesh, const double* q, const double* bounds,
+                          double* gradients, double* frozen) {
+    for (Index c = 0; c < mesh.owned_cell_count; ++c) {
+        double* g = &gradients[std::size_t(c) * 15];
+        const double* qc = &q[std::size_t(c) * 5];
+        const double* low = &bounds[std::size_t(c) * 10];
+        const double* high = low + 5;
+        for (int k = 0; k < 5; ++k) {
+            double factor = 1.0;
+            for (Index f : mesh.faces_of_cell(c)) {
+                const Vec3 d = mesh.face_centroid[f] - mesh.cell_centroid[c];
+                const double d2 = g[3 * k] * d.x + g[3 * k + 1] * d.y + g[3 * k + 2] * d.z;
+                if (d2 == 0.0) continue;
+                const double d1 = d2 > 0.0 ? high[k] - qc[k] : low[k] - qc[k];
+                const double phi = std::min(1.0, d1 / d2);
+                factor = std::isfinite(phi) ? std::min(factor, std::max(phi, 0.0)) : 0.0;
+            }
+            for (int i = 0; i < 3; ++i)
+                g[3 * k + i] *= factor;
+            if (frozen) frozen[std::size_t(c) * 5 + k] = factor;
+        }
+    }
+}
+} // namespace
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void limit_gradients(const Mesh& mesh, Limiter limiter, const std::vector<double>& scales,
                      const double* reference, const std::vector<double>& q,
                      const std::vector<double>& bounds, std::vector<double>& gradients,
@@ -175,43 +265,19 @@ void limit_gradients(const Mesh& mesh, Limiter limiter, const std::vector<double
     if (limiter == Limiter::none) return;
     if (frozen && frozen->size() != std::size_t(mesh.owned_cell_count) * 5)
         frozen->assign(std::size_t(mesh.owned_cell_count) * 5, 1.0);
-    for (Index c = 0; c < mesh.owned_cell_count; ++c) {
-        double* g = &gradients[std::size_t(c) * 15];
-        if (use_frozen && frozen) {
+    if (use_frozen && frozen) {
+        for (Index c = 0; c < mesh.owned_cell_count; ++c)
             for (int k = 0; k < 5; ++k)
                 for (int i = 0; i < 3; ++i)
-                    g[3 * k + i] *= (*frozen)[std::size_t(c) * 5 + k];
-            continue;
-        }
-        const double* qc = &q[std::size_t(c) * 5];
-        const double* low = &bounds[std::size_t(c) * 10];
-        const double* high = low + 5;
-        for (int k = 0; k < 5; ++k) {
-            double factor = 1.0;
-            const double epsilon2 = scales[c] * reference[k] * reference[k];
-            for (Index f : mesh.faces_of_cell(c)) {
-                const Vec3 d = mesh.face_centroid[f] - mesh.cell_centroid[c];
-                const double d2 = g[3 * k] * d.x + g[3 * k + 1] * d.y + g[3 * k + 2] * d.z;
-                if (d2 == 0.0) continue;
-                const double d1 = d2 > 0.0 ? high[k] - qc[k] : low[k] - qc[k];
-                double phi;
-                if (limiter == Limiter::barth_jespersen) {
-                    phi = std::min(1.0, d1 / d2);
-                } else {
-                    const double num = (d1 * d1 + epsilon2) * d2 + 2.0 * d2 * d2 * d1;
-                    const double den = d1 * d1 + 2.0 * d2 * d2 + d1 * d2 + epsilon2;
-                    phi = num / (den * d2);
-                }
-                if (std::isfinite(phi))
-                    factor = std::min(factor, std::max(phi, 0.0));
-                else
-                    factor = 0.0;
-            }
-            for (int i = 0; i < 3; ++i)
-                g[3 * k + i] *= factor;
-            if (frozen) (*frozen)[std::size_t(c) * 5 + k] = factor;
-        }
+                    gradients[std::size_t(c) * 15 + 3 * k + i] *= (*frozen)[std::size_t(c) * 5 + k];
+        return;
     }
+    double* factors = frozen ? frozen->data() : nullptr;
+    if (limiter == Limiter::barth_jespersen)
+        barth_jespersen_pass(mesh, q.data(), bounds.data(), gradients.data(), factors);
+    else
+        venkatakrishnan_pass(mesh, scales, reference, q.data(), bounds.data(), gradients.data(),
+                             factors);
 }
 
 } // namespace spinflex
