@@ -31,24 +31,38 @@ double residual_of(const Eigen::MatrixXd& A, const std::vector<double>& y,
     return (b - A * Eigen::Map<const Eigen::VectorXd>(y.data(), y.size())).norm() / b.norm();
 }
 
+// Draws of one distribution g (it keeps the second value of each pair it makes, so a test
+// draws all its numbers through one g): diagonal I + scale G, G standard normal, row by row.
+using Normal = std::normal_distribution<double>;
+Eigen::MatrixXd normal_matrix(std::mt19937& random, Normal& g, int n, double diagonal,
+                              double scale) {
+    Eigen::MatrixXd M(n, n);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            M(i, j) = (i == j ? diagonal : 0.0) + scale * g(random);
+    return M;
+}
+
+Eigen::VectorXd normal_vector(std::mt19937& random, Normal& g, int n) {
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i)
+        v[i] = g(random);
+    return v;
+}
+
 } // namespace
 
 TEST(Gmres, ExactAfterAsManyIterationsAsDistinctEigenvalues) {
     // A = V diag(1, 2, 5) V^-1 (non-normal, 40 x 40): its minimal polynomial has degree 3.
     std::mt19937 random(3);
-    std::normal_distribution<double> g;
+    Normal g;
     const int n = 40;
-    Eigen::MatrixXd V(n, n);
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j)
-            V(i, j) = (i == j ? 3.0 : 0.0) + 0.3 * g(random);
+    const Eigen::MatrixXd V = normal_matrix(random, g, n, 3.0, 0.3);
     Eigen::VectorXd eigenvalues(n);
     for (int i = 0; i < n; ++i)
         eigenvalues[i] = i % 3 == 0 ? 1.0 : i % 3 == 1 ? 2.0 : 5.0;
     const Eigen::MatrixXd A = V * eigenvalues.asDiagonal() * V.inverse();
-    Eigen::VectorXd b(n);
-    for (int i = 0; i < n; ++i)
-        b[i] = g(random);
+    const Eigen::VectorXd b = normal_vector(random, g, n);
     const std::vector<double> rhs(b.data(), b.data() + n);
     const GmresResult result = gmres(matrix_operator(A), dot_product, rhs, {10, 1e-10});
     EXPECT_EQ(result.iterations, 3);
@@ -141,20 +155,15 @@ TEST(Gmres, TheResidualEstimateStaysTrueOnAnIllConditionedOperator) {
     // residual, 0.023 against 0.027 after 70 iterations) fails this; modified Gram-Schmidt
     // keeps the two equal to round-off.
     std::mt19937 random(17);
-    std::normal_distribution<double> g;
+    Normal g;
     const int n = 80;
-    Eigen::MatrixXd G(n, n);
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j)
-            G(i, j) = g(random);
-    const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(G).householderQ();
+    const Eigen::MatrixXd Q =
+        Eigen::HouseholderQR<Eigen::MatrixXd>(normal_matrix(random, g, n, 0.0, 1.0)).householderQ();
     Eigen::VectorXd eigenvalues(n);
     for (int i = 0; i < n; ++i)
         eigenvalues[i] = std::pow(10.0, 8.0 * i / (n - 1));
     const Eigen::MatrixXd A = Q * eigenvalues.asDiagonal() * Q.transpose();
-    Eigen::VectorXd b(n);
-    for (int i = 0; i < n; ++i)
-        b[i] = g(random);
+    const Eigen::VectorXd b = normal_vector(random, g, n);
     const std::vector<double> rhs(b.data(), b.data() + n);
     const GmresResult r = gmres(matrix_operator(A), dot_product, rhs, {70, 0.0});
     const double actual = residual_of(A, r.solution, b);
