@@ -122,7 +122,8 @@ StepReport AeroelasticStep::advance() {
     // 3. flow: dual-time sub-iterations
     start = Clock::now();
     const double coupling_before = report.seconds_coupling;
-    report.residual_evaluations += flow_.begin_physical_step(dt_);
+    // (move_mesh left the geometry of the moved nodes: MeshMotion::place computes it.)
+    report.residual_evaluations += flow_.begin_physical_step(dt_, motion_ != nullptr);
     const double target = std::pow(10.0, -time_.subiteration_drop_orders);
     Eigen::VectorXd previous; // Q of the last evaluated sub-iteration state
     bool stopped_on_forces = false;

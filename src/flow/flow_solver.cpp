@@ -544,7 +544,7 @@ void FlowSolver::check_state() const {
     throw FlowDivergence(message, GlobalIndex(all[0]), {all[1], all[2], all[3]});
 }
 
-int FlowSolver::begin_physical_step(double dt) {
+int FlowSolver::begin_physical_step(double dt, bool geometry_of_the_nodes) {
     Mesh& mesh = distributed_.mesh;
     if (!(dt > 0.0)) throw Error("flow: physical time step must be positive");
     if (time_step_ > 0.0 && std::abs(dt - time_step_) > 1e-12 * dt)
@@ -559,7 +559,7 @@ int FlowSolver::begin_physical_step(double dt) {
                 mesh.nodes[n].z != positions_[n].z;
     std::vector<double> swept(mesh.face_count(), 0.0);
     if (moved) {
-        compute_geometry(mesh); // the caller may have moved the nodes only
+        if (!geometry_of_the_nodes) compute_geometry(mesh); // the caller moved the nodes only
         swept = swept_volumes(mesh, positions_, mesh.nodes);
         positions_ = mesh.nodes;
         volume_at_positions_ = mesh.cell_volume;

@@ -179,9 +179,11 @@ class FlowSolver {
 
     // Physical time: starts step n+1 of size dt. If the mesh nodes moved since the last
     // step (by MeshMotion or a prescribed motion), the swept volumes and face grid fluxes
-    // are formed here (BDF2 geometric conservation law). Returns the residual evaluations
-    // it spent (1 with extrapolate_start after the first step, else 0).
-    int begin_physical_step(double dt);
+    // are formed here (BDF2 geometric conservation law). The mesh's geometry is recomputed
+    // for the moved nodes unless the caller says it already is theirs (MeshMotion::place
+    // computes it for its quality check). Returns the residual evaluations it spent (1 with
+    // extrapolate_start after the first step, else 0).
+    int begin_physical_step(double dt, bool geometry_of_the_nodes = false);
     void end_physical_step();
     bool unsteady() const { return time_step_ > 0.0; }
     long long physical_step() const { return physical_step_; }
