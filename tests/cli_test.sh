@@ -156,10 +156,45 @@ refreeze_case() { # name iterations: the hybrid wedge with the limiter refrozen 
 refreeze_case wedge_refreeze 400
 check "wedge, the limiter refrozen at each converged state" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_refreeze.yaml" --require-convergence
 check_output "until it is converged too" "$work/out.txt" "the limiter is converged too"
+refreeze_iterations=$(sed -n 's/.*converged after \([0-9]*\) iterations.*/\1/p' "$work/out.txt")
 first_check=$(sed -n 's/.*iter *\([0-9]*\)  the frozen problem converged (limiter check 1).*/\1/p' "$work/out.txt")
 refreeze_case wedge_refreeze_cut $((${first_check:-0} + 1))
 check "a refreeze in the last allowed iteration is not a convergence" expect_exit 3 "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_refreeze_cut.yaml" --require-convergence
 check_output "and says so" "$work/out.txt" "note: time.max_iterations [0-9]* came with the limiter just refrozen, its new problem not yet converged"
+# Refrozen after every iteration once frozen (limiter_refreeze_every_iteration): the same
+# fixed point and end test, reached in fewer iterations; a restart inside the frozen phase
+# (iteration 64: frozen near 59) continues bit for bit, the limiter's moves included.
+refreeze_every_case() { # name iterations [restart file]
+  hybrid_case "$1" "$2" "${3:-}"
+  sed -i -e 's/freeze_limiter_after_orders: 2, /freeze_limiter_after_orders: 2, limiter_refreeze_tolerance: 1.0e-3, limiter_refreeze_every_iteration: true, /' "$work/$1.yaml"
+}
+refreeze_every_case wedge_refreeze_every 400
+check "wedge, the limiter refrozen after every iteration once frozen" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_refreeze_every.yaml" --require-convergence
+check_output "says how often it moved" "$work/out.txt" "the limiter was checked after [0-9]* unconverged iterations of the frozen phase and refrozen after [1-9][0-9]* of them"
+every_iterations=$(sed -n 's/.*converged after \([0-9]*\) iterations.*/\1/p' "$work/out.txt")
+check "in fewer iterations than refrozen at converged states only (71 against 112 when written)" test "${every_iterations:-999}" -lt "${refreeze_iterations:-0}"
+# The states follow the limiter by about 0.04 per unit change of a factor (the wedge's unit
+# test), so each run's last change below 1e-3 leaves it within about 4e-5 of the live
+# limiter's solution: the two within 1e-4 (density and energy of their largest, momentum
+# of the largest momentum).
+check "reaches the converged-state refreeze's solution (1e-4)" /usr/bin/python3 -c "
+import h5py, numpy as np
+a = h5py.File('$work/flow/wedge_refreeze_checkpoint.h5')['/fields/state'][:]
+b = h5py.File('$work/flow/wedge_refreeze_every_checkpoint.h5')['/fields/state'][:]
+scale = np.abs(a).max(axis=0); scale[1:4] = np.abs(a[:, 1:4]).max()
+d = (np.abs(a - b) / scale).max()
+print('largest scaled difference %.2e' % d)
+assert d < 1e-4, d"
+refreeze_every_case wedge_refreeze_every_first 64
+check "the same to iteration 64" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_refreeze_every_first.yaml"
+check_output "inside the frozen phase" "$work/out.txt" "refrozen after [1-9][0-9]* of them"
+refreeze_every_case wedge_refreeze_every_second 400 "$work/flow/wedge_refreeze_every_first_checkpoint.h5"
+check "and restarted there" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_refreeze_every_second.yaml" --require-convergence
+check "the restart continues bit for bit (state and limiter)" h5diff "$work/flow/wedge_refreeze_every_checkpoint.h5" "$work/flow/wedge_refreeze_every_second_checkpoint.h5" /fields /fields
+hybrid_case bad_refreeze_every 10
+sed -i -e 's/freeze_limiter_after_orders: 2, /freeze_limiter_after_orders: 2, limiter_refreeze_every_iteration: true, /' "$work/bad_refreeze_every.yaml"
+check "refreezing every iteration without a tolerance is refused" expect_exit 1 "$spinflex" run "$work/bad_refreeze_every.yaml"
+check_output "saying what it needs" "$work/err.txt" "bad_refreeze_every.yaml:[0-9]*: 'numerics.limiter_refreeze_every_iteration': needs limiter_refreeze_tolerance"
 hybrid_case bad_hybrid 10
 sed -i -e 's/freeze_limiter_after_orders: 2, //' "$work/bad_hybrid.yaml"
 check "LU-SGS then Newton-Krylov without a limiter freeze is refused" expect_exit 1 "$spinflex" run "$work/bad_hybrid.yaml"

@@ -14,17 +14,21 @@ numerics:
   order: 2
   first_order_iterations: 200   # a robust start behind the blunt base
   freeze_limiter_after_orders: 2.5   # the limiter chatters below that; frozen, it converges
-  # and once converged, the limiter is refrozen at the solution (halfway to its new factors)
-  # until no factor moves by 0.01: the answer is then the live limiter's, whatever the
-  # partition or the moment of the freeze (frozen once: CX 5e-5 off, 1e-5 between 1 and 2
-  # ranks; refrozen: CX within about 1e-6)
-  limiter_refreeze_tolerance: 0.01
+  # and then the limiter is refrozen (halfway to the factors of the current state) after
+  # every Newton iteration until, at a converged state, no factor would move by 0.005: the
+  # answer is then the live limiter's, whatever the partition or the moment of the freeze
+  # (frozen once: CX 5e-5 off, 1e-5 between 1 and 2 ranks; refrozen: CX to 2e-8 between
+  # them). Refrozen only at converged states (limiter_refreeze_every_iteration: false) the
+  # same fixed point took 488 iterations (9 checks, tolerance 0.01) instead of 466, 1.24
+  # times the time (scripts/bench-steady.sh; docs/performance.md, session 16).
+  limiter_refreeze_tolerance: 0.005
+  limiter_refreeze_every_iteration: true
   limiter: venkatakrishnan
   venkatakrishnan_k: 5.0
   # LU-SGS through the start and while the limiter settles, Newton-Krylov once it is
   # frozen: the same converged flow as LU-SGS alone (CX to 2e-6) in 460 iterations
   # instead of 699, 12.5-17 s instead of 19.5-20 s on 2 ranks (scripts/bench-steady.sh;
-  # frozen once); with the refreeze 488 iterations (9 checks), about a quarter more time.
+  # frozen once, session 6).
   pseudo_time_solver: lu_sgs_then_newton_krylov
   krylov_iterations: 10
   krylov_tolerance: 0.05

@@ -74,6 +74,7 @@ class FlowRun {
     void report_fallbacks() const;
     int run_steady();
     bool refreeze_limiter(long long iteration);
+    void refreeze_after_iteration();
     int stop_early(const std::string& reason, long long completed);
     FileWriteReport write_checkpoint_now(long long step) {
         return write_checkpoint(world_, mesh_, checkpoint_path_, checkpoint_fields(solver_),
@@ -86,6 +87,7 @@ class FlowRun {
     const FlowRunPaths& paths_;
     FlowSolver solver_;
     int refreezes_ = 0;
+    long long iteration_checks_ = 0, iteration_refreezes_ = 0; // refreeze_after_iteration
     CflControl cfl_;
     double last_cfl_ = 0.0; // the CFL number of the last iteration
     const RunLog log;
@@ -167,6 +169,23 @@ bool FlowRun::refreeze_limiter(long long iteration) {
     return refrozen;
 }
 
+// limiter_refreeze_every_iteration: from the freeze on, each iteration that has not
+// converged moves the frozen factors toward the limiter of its new state (none moves if no
+// factor would by the tolerance), so the limiter settles while Newton converges. Measured
+// (docs/performance.md, session 16): the coarse missile in 0.80 of the time; starting the
+// moves only an order below the freeze's residual or after the first converged check
+// saved about half as much; the medium missile, frozen at 2 orders where its frozen problem stalls
+// anyway, diverged with them (its case file keeps the checks at converged states).
+void FlowRun::refreeze_after_iteration() {
+    const FlowSettings& flow = case_.flow;
+    if (!flow.limiter_refreeze_every_iteration || !solver_.limiter_frozen()) return;
+    ++iteration_checks_;
+    if (solver_.refreeze_limiter(flow.limiter_refreeze_relaxation,
+                                 flow.limiter_refreeze_tolerance) >=
+        flow.limiter_refreeze_tolerance)
+        ++iteration_refreezes_;
+}
+
 void FlowRun::report_fallbacks() const {
     if (solver_.krylov_fallbacks() > 0)
         log("[%8.2f s] note: %lld Newton-Krylov iterations gave a non-finite step and fell "
@@ -237,6 +256,8 @@ int FlowRun::run_steady() {
                 c.cy, c.cz, c.cmy, w.cl, w.cd, last_cfl_, per_iteration,
                 per_iteration * double(last_iteration - iteration));
         }
+        if (!done) refreeze_after_iteration();
+        // After the refreeze: a restart from this checkpoint continues bit for bit.
         if (paths_.checkpoint_every > 0 && iteration > 0 &&
             iteration % paths_.checkpoint_every == 0)
             write_checkpoint_now(iteration + 1);
@@ -278,6 +299,10 @@ int FlowRun::run_steady() {
             "max_iterations and continue with --restart %s)\n",
             elapsed(), last_iteration, reached, checkpoint_path_.c_str());
     }
+    if (iteration_checks_ > 0)
+        log("[%8.2f s] the limiter was checked after %lld unconverged iterations of the frozen "
+            "phase and refrozen after %lld of them (limiter_refreeze_every_iteration)\n",
+            elapsed(), iteration_checks_, iteration_refreezes_);
     report_fallbacks();
     return converged || !paths_.require_convergence ? 0 : 3; // 3: asked for and not reached
 }

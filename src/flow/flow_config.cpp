@@ -191,7 +191,8 @@ FlowCase read_flow_case(const ConfigSection& root) {
                              "max_mach",
                              "subiteration_start",
                              "limiter_refreeze_tolerance",
-                             "limiter_refreeze_relaxation"});
+                             "limiter_refreeze_relaxation",
+                             "limiter_refreeze_every_iteration"});
         flow.flux = numerics.text("flux", flow.flux);
         try {
             numerical_flux(flow.flux);
@@ -218,6 +219,10 @@ FlowCase read_flow_case(const ConfigSection& root) {
             numerics.fail("limiter_refreeze_relaxation", "needs limiter_refreeze_tolerance");
         if (!(flow.limiter_refreeze_relaxation > 0.0 && flow.limiter_refreeze_relaxation <= 1.0))
             numerics.fail("limiter_refreeze_relaxation", "must be in (0, 1]");
+        flow.limiter_refreeze_every_iteration =
+            numerics.flag("limiter_refreeze_every_iteration", false);
+        if (flow.limiter_refreeze_every_iteration && !(flow.limiter_refreeze_tolerance > 0.0))
+            numerics.fail("limiter_refreeze_every_iteration", "needs limiter_refreeze_tolerance");
         flow.lusgs_relaxation = numerics.number("lusgs_relaxation", 1.0);
         flow.first_order_iterations = numerics.count("first_order_iterations", 0, 0);
         if (flow.lusgs_relaxation < 1.0) numerics.fail("lusgs_relaxation", "must be at least 1");

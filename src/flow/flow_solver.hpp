@@ -66,6 +66,12 @@ struct FlowSettings {
     // limiter froze. Relaxation 0.5 damps the two-state flip of chattering cells.
     double limiter_refreeze_tolerance = 0.0;
     double limiter_refreeze_relaxation = 0.5;
+    // Steady, with the tolerance: refreeze (relaxed) after every iteration once frozen, not
+    // only at converged states. The same fixed point and the same test at its end (a
+    // converged state whose limiter moves no factor by the tolerance), reached while the
+    // flow converges instead of converging it again after each move. The run applies it
+    // (app/flow_run.cpp).
+    bool limiter_refreeze_every_iteration = false;
     // Unsteady: the limiter is evaluated in the first this many sub-iterations of each
     // physical step, then kept for the rest of the step (<= 0: re-evaluated in every one).
     // With 1, the step's discrete equations depend on U^n only, so every pseudo-time
