@@ -172,10 +172,10 @@ bool FlowRun::refreeze_limiter(long long iteration) {
 // limiter_refreeze_every_iteration: from the freeze on, each iteration that has not
 // converged moves the frozen factors toward the limiter of its new state (none moves if no
 // factor would by the tolerance), so the limiter settles while Newton converges. Measured
-// (docs/performance.md, session 16): the coarse missile in 0.80 of the time; starting the
-// moves only an order below the freeze's residual or after the first converged check
-// saved about half as much; the medium missile, frozen at 2 orders where its frozen problem stalls
-// anyway, diverged with them (its case file keeps the checks at converged states).
+// (docs/performance.md, session 16): the coarse missile in 0.80 of the time; the moves
+// started an order below the freeze's residual or after the first converged check saved
+// about half as much; the medium missile, frozen at 2 orders where its frozen problem
+// stalls anyway, diverged with them (its case file keeps the checks at converged states).
 void FlowRun::refreeze_after_iteration() {
     const FlowSettings& flow = case_.flow;
     if (!flow.limiter_refreeze_every_iteration || !solver_.limiter_frozen()) return;
