@@ -15,6 +15,12 @@ numerics:
   limiter: venkatakrishnan
   first_order_iterations: 20
   freeze_limiter_after_orders: 1.5
+  # then refrozen halfway to the limiter of the current state after every Newton
+  # iteration until a converged state's limiter moves no factor by 0.005: the live
+  # limiter's answer, not that of the moment of the freeze (session 16: the same
+  # iterations within 2; the stress case's CL 6e-8 apart on 1 and 2 ranks instead of 4e-7)
+  limiter_refreeze_tolerance: 0.005
+  limiter_refreeze_every_iteration: true
   # LU-SGS alone stalls near 2.2 orders here (the transonic shock on the upper surface
   # keeps moving); implicit steps solved by GMRES (20 iterations, preconditioned by the
   # block ILU(0) factors of the first-order Roe Jacobian) converge 6 orders: on that
