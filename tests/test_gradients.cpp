@@ -6,6 +6,7 @@
 #include "mesh/readers/mesh_reader.hpp"
 #include "test_support.hpp"
 
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -222,5 +223,45 @@ TEST(SlopeLimiters, VenkatakrishnanFactorsFollowTheFormulaAndFreezeExactly) {
         limit_gradients(c.mesh, Limiter::none, scales, reference, c.q, c.bounds, unlimited,
                         &factors, false);
         EXPECT_EQ(unlimited, c.gradients) << name;
+    }
+}
+
+// The coefficients against their definition c_m = M^-1 w_m d_m (M = sum w d d^T, w = 1 /
+// |d|^2) evaluated here in double with Eigen's general inverse: the stored floats differ
+// by their rounding (6e-8 relative) and the sums' order; 1e-6 of the cell's largest
+// coefficient leaves a margin and catches a wrong cofactor, weight or member.
+TEST(LeastSquaresGradients, CoefficientsFollowTheirDefinition) {
+    for (const char* name : {"mixed_box.msh", "missile_tiny.msh"}) {
+        const Mesh mesh = read_mesh(test::mesh(name));
+        GradientStencil stencil = node_stencil(mesh);
+        compute_least_squares_coefficients(mesh, stencil);
+        double worst = 0.0;
+        for (Index c = 0; c < mesh.owned_cell_count; ++c) {
+            std::vector<Eigen::Vector3d> weighted;
+            Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+            for (Index m = stencil.offsets[c]; m < stencil.offsets[c + 1]; ++m) {
+                const Index member = stencil.members[m];
+                const Vec3& x = member >= 0
+                                    ? mesh.cell_centroid[member]
+                                    : mesh.face_centroid[mesh.interior_face_count - 1 - member];
+                const Vec3 d = x - mesh.cell_centroid[c];
+                const Eigen::Vector3d e(d.x, d.y, d.z);
+                weighted.push_back(e / e.squaredNorm());
+                M += weighted.back() * e.transpose();
+            }
+            const Eigen::Matrix3d inverse = M.inverse();
+            double largest = 0.0, error = 0.0;
+            for (std::size_t k = 0; k < weighted.size(); ++k) {
+                const Eigen::Vector3d expected = inverse * weighted[k];
+                const float* got = &stencil.coefficients[3 * (std::size_t(stencil.offsets[c]) + k)];
+                for (int i = 0; i < 3; ++i) {
+                    largest = std::max(largest, std::abs(expected[i]));
+                    error = std::max(error, std::abs(double(got[i]) - expected[i]));
+                }
+            }
+            worst = std::max(worst, error / largest);
+        }
+        EXPECT_LT(worst, 1e-6) << name;
+        std::printf("%s: coefficients within %.2e of their definition\n", name, worst);
     }
 }

@@ -2,8 +2,6 @@
 
 #include "core/error.hpp"
 
-#include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -60,33 +58,83 @@ Vec3 member_offset(const Mesh& mesh, Index c, Index member) {
                                 : mesh.face_centroid[mesh.interior_face_count - 1 - member];
     return x - mesh.cell_centroid[c];
 }
+
+// rho, u, v, w of a cell as one 4-wide vector (p is handled as a scalar): GCC's generic
+// vectors give packed arithmetic in any build (two SSE2 halves by default, one AVX2
+// register in the AVX2 clones below) with the additions in the same order as scalar code,
+// so every clone gives the same bits. The least-squares coefficients use the same type
+// for four stencil members at a time.
+// (No function takes one by value or returns one: that would change the ABI between the
+// clones; lane_sum below takes a reference and is inlined into each clone.)
+using Vector4 = double __attribute__((vector_size(32)));
+
+[[gnu::always_inline]] inline double lane_sum(const Vector4& v) {
+    return (v[0] + v[1]) + (v[2] + v[3]);
+}
 } // namespace
 
+// Four members at a time: their weighted offsets w d (kept for the second pass) and the six
+// distinct entries of M = sum w d d^T in 4-wide vectors, the symmetric 3 x 3 inverse by
+// cofactors, then c = M^-1 w d. In scalar form with Eigen's general 3 x 3 matrices this was
+// 6 ns per member (the gradient pass from the same coefficients takes 2), and it runs at
+// every step of a moving mesh. Only a degenerate cell's coefficients are zeroed: zeroing
+// the whole array (12 bytes per member) cost a fifth of the pass.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void compute_least_squares_coefficients(const Mesh& mesh, GradientStencil& stencil) {
-    stencil.coefficients.assign(stencil.members.size() * 3, 0.0f);
-    std::vector<Eigen::Vector3d> weighted; // w_m d_m of one cell's members
+    stencil.coefficients.resize(stencil.members.size() * 3);
+    std::vector<double> weighted; // w d of one cell's members: x, y, z in blocks of four
     for (Index c = 0; c < mesh.owned_cell_count; ++c) {
         const Index first = stencil.offsets[c], count = stencil.offsets[c + 1] - first;
-        weighted.resize(std::size_t(count));
-        Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
-        for (Index k = 0; k < count; ++k) {
-            const Vec3 d = member_offset(mesh, c, stencil.members[first + k]);
-            const Eigen::Vector3d e(d.x, d.y, d.z);
-            weighted[k] = e / e.squaredNorm();
-            M.noalias() += weighted[k] * e.transpose();
+        const Index padded = (count + 3) / 4 * 4;
+        weighted.resize(std::size_t(padded) * 3);
+        Vector4 xx{}, xy{}, xz{}, yy{}, yz{}, zz{};
+        for (Index k = 0; k < padded; k += 4) {
+            Vector4 dx{}, dy{}, dz{}, member{};
+            for (Index lane = 0; lane < 4 && k + lane < count; ++lane) {
+                const Vec3 d = member_offset(mesh, c, stencil.members[first + k + lane]);
+                dx[lane] = d.x, dy[lane] = d.y, dz[lane] = d.z, member[lane] = 1.0;
+            }
+            // 1 / |d|^2 for the members, 0 for the padding lanes (0 / 1).
+            const Vector4 w = member / (dx * dx + dy * dy + dz * dz + (1.0 - member));
+            const Vector4 ex = w * dx, ey = w * dy, ez = w * dz;
+            std::memcpy(&weighted[std::size_t(k) * 3], &ex, sizeof ex);
+            std::memcpy(&weighted[std::size_t(k) * 3 + 4], &ey, sizeof ey);
+            std::memcpy(&weighted[std::size_t(k) * 3 + 8], &ez, sizeof ez);
+            xx += ex * dx, xy += ex * dy, xz += ex * dz;
+            yy += ey * dy, yz += ey * dz, zz += ez * dz;
         }
-        // A degenerate stencil (all members in a plane) gets a zero gradient: first order there.
-        Eigen::Matrix3d inverse;
-        bool invertible = false;
-        double determinant = 0.0;
-        M.computeInverseAndDetWithCheck(inverse, determinant, invertible,
-                                        1e-12 * std::pow(M.trace() / 3.0, 3));
-        if (!invertible || !inverse.allFinite()) continue;
+        const double a = lane_sum(xx), b = lane_sum(xy), e = lane_sum(xz), d = lane_sum(yy),
+                     f = lane_sum(yz), g = lane_sum(zz);
+        // Cofactors of the symmetric [a b e; b d f; e f g].
+        const double ca = d * g - f * f, cb = e * f - b * g, ce = b * f - e * d;
+        const double cd = a * g - e * e, cf = b * e - a * f, cg = a * d - b * b;
+        const double determinant = a * ca + b * cb + e * ce;
+        const double trace = (a + d + g) / 3.0;
         float* out = &stencil.coefficients[std::size_t(first) * 3];
-        for (Index k = 0; k < count; ++k) {
-            const Eigen::Vector3d coefficient = inverse * weighted[k];
-            for (int i = 0; i < 3; ++i)
-                out[3 * k + i] = float(coefficient[i]);
+        // A degenerate stencil (all members in a plane) gets a zero gradient: first order there.
+        const bool invertible = std::abs(determinant) > 1e-12 * trace * trace * trace;
+        const double inverse = 1.0 / determinant;
+        const double ia = ca * inverse, ib = cb * inverse, ie = ce * inverse, id = cd * inverse,
+                     i_f = cf * inverse, ig = cg * inverse;
+        if (!invertible || !std::isfinite(ia + ib + ie + id + i_f + ig)) {
+            std::fill(out, out + std::size_t(count) * 3, 0.0f);
+            continue;
+        }
+        for (Index k = 0; k < padded; k += 4) {
+            Vector4 ex, ey, ez;
+            std::memcpy(&ex, &weighted[std::size_t(k) * 3], sizeof ex);
+            std::memcpy(&ey, &weighted[std::size_t(k) * 3 + 4], sizeof ey);
+            std::memcpy(&ez, &weighted[std::size_t(k) * 3 + 8], sizeof ez);
+            const Vector4 cx = ia * ex + ib * ey + ie * ez;
+            const Vector4 cy = ib * ex + id * ey + i_f * ez;
+            const Vector4 cz = ie * ex + i_f * ey + ig * ez;
+            for (Index lane = 0; lane < 4 && k + lane < count; ++lane) {
+                float* member = &out[3 * std::size_t(k + lane)];
+                member[0] = float(cx[lane]), member[1] = float(cy[lane]),
+                member[2] = float(cz[lane]);
+            }
         }
     }
 }
@@ -99,13 +147,6 @@ std::vector<double> venkatakrishnan_scales(const Mesh& mesh, double K) {
 }
 
 namespace {
-// rho, u, v, w of a cell as one 4-wide vector (p is handled as a scalar): GCC's generic
-// vectors give packed arithmetic in any build (two SSE2 halves by default, one AVX2
-// register in the AVX2 clone below) with the additions in the same order as scalar code,
-// so every clone gives the same bits.
-// (No function takes or returns one: that would change the ABI between the clones.)
-using Vector4 = double __attribute__((vector_size(32)));
-
 // The stencil pass: gradients (and, when WithBounds, the bounds) of the owned cells.
 template <bool WithBounds>
 [[gnu::always_inline]] inline void stencil_pass(const Mesh& mesh, const GradientStencil& stencil,
