@@ -1,5 +1,5 @@
-// Kernel benchmark (not a test): the gradient module's passes on one process, the cost of
-// each per stencil member, best of many repeats (the passes take milliseconds, so a best
+// Kernel benchmark (not a test): the gradient module's passes and the numerical fluxes on
+// one process, the cost of each per stencil member or face, best of many repeats (the passes take milliseconds, so a best
 // of 50 is stable where whole iterations on this kind of machine vary by 30 %):
 // the least-squares coefficients (every step of a moving mesh), the stencil pass without
 // and with the limiter's bounds, and the Venkatakrishnan limiter. The field is the
@@ -8,6 +8,7 @@
 // same bits.
 //   bench_kernels MESH [--repeats N]   (one process, no mpirun)
 #include "core/error.hpp"
+#include "flow/flux/flux.hpp"
 #include "flow/gradients.hpp"
 #include "partition/distributed_mesh.hpp"
 
@@ -113,6 +114,29 @@ int main(int argc, char** argv) {
                     "checksum %.17g\n",
                     1e3 * std::max(limiter_s - copy_s, 0.0), limited_count, factors.size(),
                     limited_checksum);
+        // The numerical fluxes over the interior faces, first order (the cells' states), at
+        // rest (grid speed 0): ns per face.
+        std::vector<Vec3> normals(mesh.interior_face_count);
+        for (Index f = 0; f < mesh.interior_face_count; ++f)
+            normals[f] = mesh.face_area_vector[f] * (1.0 / norm(mesh.face_area_vector[f]));
+        const GasModel gas;
+        for (const char* name : {"ausm_plus", "roe"}) {
+            const NumericalFlux flux = numerical_flux(name);
+            double sum = 0.0;
+            const double flux_s = best_seconds(repeats, [&] {
+                sum = 0.0;
+                for (Index f = 0; f < mesh.interior_face_count; ++f) {
+                    const double* a = &q[std::size_t(mesh.face_owner[f]) * 5];
+                    const double* b = &q[std::size_t(mesh.face_neighbour[f]) * 5];
+                    const FlowVector F = flux({a[0], {a[1], a[2], a[3]}, a[4]},
+                                              {b[0], {b[1], b[2], b[3]}, b[4]}, normals[f], 0.0,
+                                              gas);
+                    sum += F[0] + F[1] + F[2] + F[3] + F[4];
+                }
+            });
+            std::printf("  %-9s flux over faces    %8.3f ms  %6.2f ns/face    checksum %.17g\n",
+                        name, 1e3 * flux_s, 1e9 * flux_s / double(mesh.interior_face_count), sum);
+        }
         std::printf("  peak memory %.0f MB\n", bench::peak_rss_mb());
     } catch (const std::exception& error) {
         std::fprintf(stderr, "bench_kernels: %s\n", error.what());

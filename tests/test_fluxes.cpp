@@ -146,3 +146,88 @@ TEST(BoundaryStates, FarFieldKeepsTheFreeStreamAndWallsCarryNoMass) {
     EXPECT_NEAR(in.pressure / std::pow(in.density, 1.4),
                 outside.pressure / std::pow(outside.density, 1.4), 1e-9);
 }
+
+namespace {
+// The fluxes as their papers write them, one operation per symbol (divisions included),
+// against which the solver's forms (fewer divisions, the physical fluxes inlined) are
+// checked.
+double harten(double lambda, double delta) {
+    const double magnitude = std::abs(lambda);
+    return magnitude >= delta ? magnitude : (lambda * lambda + delta * delta) / (2.0 * delta);
+}
+
+FlowVector roe_by_definition(const Primitive& L, const Primitive& R, const Vec3& n, double grid) {
+    const FlowVector fl = physical_flux(L, n, grid, air), fr = physical_flux(R, n, grid, air);
+    const double sl = std::sqrt(L.density), sr = std::sqrt(R.density);
+    const double wl = sl / (sl + sr), wr = sr / (sl + sr), rho = sl * sr;
+    const Vec3 u = L.velocity * wl + R.velocity * wr;
+    const double H = total_enthalpy(L, air) * wl + total_enthalpy(R, air) * wr;
+    const double q2 = dot(u, u), c = std::sqrt((air.gamma - 1.0) * (H - 0.5 * q2));
+    const double V = dot(u, n), Vr = V - grid;
+    const double dp = R.pressure - L.pressure, drho = R.density - L.density;
+    const Vec3 du = R.velocity - L.velocity;
+    const double dV = dot(du, n), delta = 0.1 * (std::abs(Vr) + c);
+    const double a1 = harten(Vr - c, delta) * (dp - rho * c * dV) / (2.0 * c * c);
+    const double a5 = harten(Vr + c, delta) * (dp + rho * c * dV) / (2.0 * c * c);
+    const double a2 = harten(Vr, delta) * (drho - dp / (c * c)), a3 = harten(Vr, delta) * rho;
+    const Vec3 m = (u - n * c) * a1 + u * a2 + (du - n * dV) * a3 + (u + n * c) * a5;
+    const double e =
+        a1 * (H - c * V) + a2 * 0.5 * q2 + a3 * (dot(u, du) - V * dV) + a5 * (H + c * V);
+    const FlowVector d{a1 + a2 + a5, m.x, m.y, m.z, e};
+    FlowVector flux;
+    for (int k = 0; k < 5; ++k)
+        flux[k] = 0.5 * (fl[k] + fr[k] - d[k]);
+    return flux;
+}
+
+// Liou's split Mach numbers and pressures (alpha = 3/16, beta = 1/8).
+double mach_split(double M, double sign) {
+    if (std::abs(M) >= 1.0) return 0.5 * (M + sign * std::abs(M));
+    return sign * 0.25 * (M + sign) * (M + sign) + sign * 0.125 * (M * M - 1.0) * (M * M - 1.0);
+}
+double pressure_split(double M, double sign) {
+    if (std::abs(M) >= 1.0) return sign * M > 0.0 ? 1.0 : 0.0;
+    return 0.25 * (M + sign) * (M + sign) * (2.0 - sign * M) +
+           sign * 0.1875 * M * (M * M - 1.0) * (M * M - 1.0);
+}
+
+FlowVector ausm_plus_by_definition(const Primitive& L, const Primitive& R, const Vec3& n,
+                                   double grid) {
+    const double c = 0.5 * (sound_speed(L, air) + sound_speed(R, air));
+    const double Ml = (dot(L.velocity, n) - grid) / c, Mr = (dot(R.velocity, n) - grid) / c;
+    const double m = mach_split(Ml, 1.0) + mach_split(Mr, -1.0);
+    const double p = pressure_split(Ml, 1.0) * L.pressure + pressure_split(Mr, -1.0) * R.pressure;
+    const Primitive& up = m >= 0.0 ? L : R;
+    const double mass = c * m * up.density, H = total_enthalpy(up, air);
+    return {mass, mass * up.velocity.x + p * n.x, mass * up.velocity.y + p * n.y,
+            mass * up.velocity.z + p * n.z, mass * H + p * grid};
+}
+} // namespace
+
+// Subsonic and supersonic pairs of states in all directions, moving faces: the solver's
+// forms agree with the definitions to round-off (1e-12 of the flux's scale: a few hundred
+// operations of relative error 1e-16 on terms up to 1e3 times the result; a wrong sign or
+// factor in any wave gives 1e-3 or more).
+TEST(Fluxes, RoeAndAusmPlusFollowTheirDefinitions) {
+    std::mt19937 random(23);
+    std::uniform_real_distribution<double> speed(-900.0, 900.0);
+    for (int trial = 0; trial < 2000; ++trial) {
+        Primitive left = random_state(random), right = random_state(random);
+        if (trial % 2) { // supersonic and transonic pairs too
+            left.velocity = {speed(random), speed(random), speed(random)};
+            right.velocity = left.velocity + Vec3{speed(random), 0.0, 0.0} * 0.2;
+        }
+        const Vec3 n = random_normal(random);
+        const double grid = std::uniform_real_distribution<double>(-100.0, 100.0)(random);
+        const FlowVector roe = roe_flux(left, right, n, grid, air),
+                         roe_expected = roe_by_definition(left, right, n, grid);
+        const FlowVector ausm = ausm_plus_flux(left, right, n, grid, air),
+                         ausm_expected = ausm_plus_by_definition(left, right, n, grid);
+        for (int k = 0; k < 5; ++k) {
+            ASSERT_NEAR(roe[k], roe_expected[k], 1e-12 * scale_of(roe_expected))
+                << "Roe, trial " << trial << ", component " << k;
+            ASSERT_NEAR(ausm[k], ausm_expected[k], 1e-12 * scale_of(ausm_expected))
+                << "AUSM+, trial " << trial << ", component " << k;
+        }
+    }
+}
