@@ -328,7 +328,23 @@ started_case() { # name steps [restart file]
 }
 started_case spin_started 4 "$work/flow/wedge_full_checkpoint.h5"
 check "a start phase of 2 LU-SGS steps, then Newton-Krylov" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_started.yaml"
-check_output "said in the log" "$work/out.txt" "start: steps 1-2 with lu_sgs sub-iterations (at most 6, CFL 5), then newton_krylov (CFL 100)"
+check_output "said in the log" "$work/out.txt" "start: steps 1-2 with lu_sgs sub-iterations (at most 6, CFL 5, 3.0 orders, from the extrapolation), then newton_krylov (CFL 100)"
+# The start phase's own residual drop and start (the run's: 3 orders, extrapolated).
+started_case spin_started_own 2 "$work/flow/wedge_full_checkpoint.h5"
+sed -i 's/max_subiterations: 6}}/max_subiterations: 30, subiteration_drop_orders: 1, subiteration_start: previous_step}}/' "$work/spin_started_own.yaml"
+check "a start phase with its own drop and start" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_started_own.yaml"
+check_output "said in the log" "$work/out.txt" "start: steps 1-2 with lu_sgs sub-iterations (at most 30, CFL 5, 1.0 orders), then newton_krylov (CFL 100)"
+check "its steps end at 1 order, from U^n (no extrapolation's residual)" /usr/bin/python3 -c "
+import h5py, sys
+h = h5py.File('$work/flow/spin_started_own_history.h5')['history']
+cols = bytes(h.attrs['columns']).decode().split(',')
+rows = {int(r[cols.index('step')]): r for r in h[...]}
+get = lambda s, c: rows[s][cols.index(c)]
+# LU-SGS from U^n: one residual per sub-iteration and the one it stops on
+ok = all(1.0 <= get(s, 'residual_drop_orders') < 3.0 and get(s, 'subiterations') < 30 and
+         get(s, 'residual_evaluations') == get(s, 'subiterations') + 1 for s in (1, 2))
+print([(get(s, 'subiterations'), get(s, 'residual_evaluations'), round(get(s, 'residual_drop_orders'), 2)) for s in (1, 2)])
+sys.exit(0 if ok else 1)"
 check "LU-SGS in steps 1-2, Newton-Krylov in 3-4 (residuals per sub-iteration)" /usr/bin/python3 -c "
 import h5py, sys
 h = h5py.File('$work/flow/spin_started_history.h5')['history']
@@ -375,7 +391,10 @@ check_output "saying what it is for" "$work/err.txt" "started_steady.yaml:.*'tim
 started_case started_bad 4 "$work/flow/wedge_full_checkpoint.h5"
 sed -i 's/max_subiterations: 6}}/max_subiterations: 6, limiter: none}}/' "$work/started_bad.yaml"
 check "an unknown key in time.start is refused" expect_exit 1 "$spinflex" run "$work/started_bad.yaml"
-check_output "naming the valid ones" "$work/err.txt" "unknown key 'time.start.limiter' (valid keys: steps, pseudo_time_solver, cfl, max_subiterations)"
+check_output "naming the valid ones" "$work/err.txt" "unknown key 'time.start.limiter' (valid keys: steps, pseudo_time_solver, cfl, max_subiterations, subiteration_drop_orders, subiteration_start)"
+sed -i 's/, limiter: none}}/, subiteration_start: sideways}}/' "$work/started_bad.yaml"
+check "an unknown start of the start phase is refused" expect_exit 1 "$spinflex" run "$work/started_bad.yaml"
+check_output "naming file, line and the valid ones" "$work/err.txt" "started_bad.yaml:.*'time.start.subiteration_start': unknown start 'sideways' (valid: previous_step, extrapolated)"
 flow_case bad_name 10
 sed -i 's|^case: bad_name|case: ../../escaped|' "$work/bad_name.yaml"
 check "a case name that is a path is refused" expect_exit 1 "${mpirun[@]}" -np 2 "$spinflex" run "$work/bad_name.yaml"

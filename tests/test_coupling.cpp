@@ -360,3 +360,32 @@ TEST(AeroelasticStep, AStopOnQWaitsForItsResidualFloor) {
         EXPECT_LE(held[n].force_change, 0.5);
     }
 }
+
+TEST(AeroelasticStep, TheStartPhaseStopsOnItsOwnResidualDropNotOnQ) {
+    // As above, force_tolerance 0.5 would end every step at its first sub-iterations; in
+    // time.start's steps the start's own drop (1 order here, the run's 12) ends them, and
+    // the stop on Q applies from the step after.
+    std::string text =
+        missile_case("{type: none}",
+                     "{modes: [1, 2], initial_displacement: [0.2, 0], "
+                     "force_tolerance: 0.5}",
+                     1e-5, "{flux: ausm_plus, order: 1, pseudo_time_solver: lu_sgs}", 20);
+    const std::string drop = "subiteration_drop_orders: 12}";
+    ASSERT_NE(text.find(drop), std::string::npos);
+    text.replace(text.find(drop), drop.size(),
+                 "subiteration_drop_orders: 12, start: {steps: 2, subiteration_drop_orders: 1}}");
+    CoupledRun run(case_of("start_phase_stop", text));
+    run.step->start();
+    for (int n = 1; n <= 3; ++n) {
+        SCOPED_TRACE("step " + std::to_string(n));
+        const StepReport report = run.step->advance();
+        if (n <= 2) {
+            EXPECT_FALSE(report.force_converged);
+            EXPECT_GE(report.residual_drop_orders, 1.0);
+            EXPECT_LT(report.subiterations, 20); // the drop ended it, not the limit
+        } else {
+            EXPECT_TRUE(report.force_converged);
+            EXPECT_LT(report.residual_drop_orders, 12.0);
+        }
+    }
+}

@@ -9,11 +9,14 @@
 # the impulsive start (the steady flow on the mesh bent to eta_1 = 1) stalls Newton-Krylov
 # on this mesh (0.6-2.0 of the 3 orders in 20 Newton steps, 56-109 s per step, and the flow
 # diverges by step 8), so the first 100 steps take LU-SGS (80 iterations at CFL 20: about
-# 3 orders in 63-77, 7.5-9 s per step on 2 ranks, quiet); from step 101 on Newton-Krylov as
-# on the coarse mesh: 3 orders in 4-6 Newton steps (37-55 residual evaluations, 11-14 s per
-# step) with Q within 0.5-2.7e-5 of a 5-order solution, where LU-SGS's 3 orders leave it
-# 0.4-1.1e-4 off (measured from the step-100 state, docs/validation.md): accuracy bought
-# for 40 % more time per step; about 17 h per second of flight on 2 cores.
+# 3 orders in 63-77, 7.5-9 s per step on 2 ranks, quiet; time.start keeps their stop and
+# start as they were); from step 101 on Newton-Krylov with the coarse mesh's settings
+# (the streamwise ILU, the extrapolated start, 3.5 orders or Q within 1e-4 once 2.75):
+# spinning steps 201-210 in 23.9 residual evaluations per step instead of 55.9 (4.8
+# instead of 9.9 s), Q within 5.7e-6 of steps converged 6 orders (5.5e-6 before), and
+# through the spinning run's stall phase (steps 231-250) 105 instead of 152 evaluations
+# per step (docs/performance.md, session 17). LU-SGS's 3 orders leave Q 0.4-1.1e-4 off
+# (measured from the step-100 state, docs/validation.md).
 case: missile_aeroelastic_nospin_medium
 mesh:
   file: mesh/missile_medium.msh
@@ -33,6 +36,8 @@ numerics:
   krylov_tolerance: 0.03
   preconditioner: block_ilu
   preconditioner_refresh: physical_step   # factors built once per step: the same step, less time
+  ilu_ordering: streamwise            # the ILU eliminates the cells downstream (see the coarse case)
+  subiteration_start: extrapolated    # from 2 U^n - U^(n-1), the limiter of U^n
 boundaries:
   wall: slip_wall
   farfield: farfield
@@ -42,18 +47,24 @@ time:
   steps: 5000
   cfl: 1000
   max_subiterations: 20
-  subiteration_drop_orders: 3
+  subiteration_drop_orders: 3.5
   start:                     # steps 1-100: LU-SGS through the impulsive start
     steps: 100
     pseudo_time_solver: lu_sgs
     cfl: 20
     max_subiterations: 80
+    subiteration_drop_orders: 3        # (and no stop on Q in these steps)
+    subiteration_start: previous_step
 motion:
   type: spin                 # the same rigid motion as aeroelastic_spin_coarse.yaml, at rate 0
   spin_rate: 0.0
 structure:
   file: structure.yaml
 aeroelastic:
+  # After the start: or 2 Newton steps once Q changes by at most 1e-4 and the residual is
+  # 2.75 orders down (as on the coarse mesh).
+  force_tolerance: 1.0e-4
+  force_stop_min_drop_orders: 2.75
   initial_displacement: [1, 0, 0, 0, 0, 0, 0, 0]   # eta_1(0) = 1, all eta'(0) = 0
   mesh_motion:
     basis: wendland_c2

@@ -540,10 +540,11 @@ int UnsteadyRun::run() {
         time.subiteration_drop_orders, stop.c_str(), case_.motion.type.c_str(),
         coupled_ ? ", coupled with the structure" : "");
     if (time.start.steps > 0)
-        log("[%8.2f s] start: steps 1-%d with %s sub-iterations (at most %d, CFL %.4g), then %s "
-            "(CFL %.4g)\n",
+        log("[%8.2f s] start: steps 1-%d with %s sub-iterations (at most %d, CFL %.4g, %.1f "
+            "orders%s), then %s (CFL %.4g)\n",
             elapsed(), time.start.steps, name(time.start.pseudo_time_solver).c_str(),
-            time.start.max_subiterations, time.start.cfl,
+            time.start.max_subiterations, time.start.cfl, time.start.subiteration_drop_orders,
+            time.start.extrapolate_start ? ", from the extrapolation" : "",
             name(case_.flow.pseudo_time_solver).c_str(), time.cfl);
 
     observers_.push_back([this](const StepReport& r) { record(r); });

@@ -31,7 +31,8 @@ AeroelasticStep::AeroelasticStep(const Communicator& communicator, FlowSolver& f
                                  AeroelasticSettings settings)
     : communicator_(communicator), flow_(flow), time_(time), dt_(time.time_step_s), motion_(motion),
       rigid_(std::move(rigid)), modal_(modal), structure_(structure),
-      settings_(std::move(settings)), pseudo_time_solver_(flow.settings().pseudo_time_solver) {
+      settings_(std::move(settings)), pseudo_time_solver_(flow.settings().pseudo_time_solver),
+      extrapolate_start_(flow.settings().extrapolate_start) {
     if ((modal_ == nullptr) != (structure_ == nullptr))
         throw Error("aeroelastic step: the modal interface and the structure go together");
     if (structure_ && !motion_) throw Error("aeroelastic step: a structure needs mesh motion");
@@ -122,34 +123,38 @@ StepReport AeroelasticStep::advance() {
     // 3. flow: dual-time sub-iterations
     start = Clock::now();
     const double coupling_before = report.seconds_coupling;
+    // The start phase's sub-iterations (time.start) for steps 1 .. start.steps: its own
+    // solver, CFL, limits, drop and start, and no stop on Q.
+    const bool starting = step_ < time_.start.steps;
+    flow_.set_pseudo_time_solver(starting ? time_.start.pseudo_time_solver : pseudo_time_solver_);
+    flow_.set_extrapolated_start(starting ? time_.start.extrapolate_start : extrapolate_start_);
+    const double cfl = starting ? time_.start.cfl : time_.cfl;
+    const int max_subiterations =
+        starting ? time_.start.max_subiterations : time_.max_subiterations;
+    const double target = std::pow(
+        10.0, -(starting ? time_.start.subiteration_drop_orders : time_.subiteration_drop_orders));
     // (move_mesh left the geometry of the moved nodes: MeshMotion::place computes it.)
     report.residual_evaluations += flow_.begin_physical_step(dt_, motion_ != nullptr);
-    const double target = std::pow(10.0, -time_.subiteration_drop_orders);
     Eigen::VectorXd previous; // Q of the last evaluated sub-iteration state
     bool stopped_on_forces = false;
     // The residual a stop on Q needs (none by default: relative residuals above 1 too).
     const double floor = settings_.force_stop_min_drop_orders > 0.0
                              ? std::pow(10.0, -settings_.force_stop_min_drop_orders)
                              : std::numeric_limits<double>::infinity();
+    const double force_tolerance = starting ? 0.0 : settings_.force_tolerance;
     const StopTest forces_settled = [&](const ResidualReport& residual) {
         const auto begin = Clock::now();
         const Eigen::VectorXd Q = measure_generalized_forces();
         bool settled = false;
         if (previous.size() > 0) {
             report.force_change = relative_change(Q, previous);
-            settled = settings_.force_tolerance > 0.0 && residual.relative <= floor &&
-                      report.force_change <= settings_.force_tolerance;
+            settled = force_tolerance > 0.0 && residual.relative <= floor &&
+                      report.force_change <= force_tolerance;
         }
         previous = Q;
         report.seconds_coupling += seconds_since(begin);
         return stopped_on_forces = settled;
     };
-    // The start phase's sub-iterations (time.start) for steps 1 .. start.steps.
-    const bool starting = step_ < time_.start.steps;
-    flow_.set_pseudo_time_solver(starting ? time_.start.pseudo_time_solver : pseudo_time_solver_);
-    const double cfl = starting ? time_.start.cfl : time_.cfl;
-    const int max_subiterations =
-        starting ? time_.start.max_subiterations : time_.max_subiterations;
     ResidualReport residual;
     int sub = 0;
     for (; sub <= max_subiterations; ++sub) {

@@ -94,6 +94,7 @@ class AeroelasticStep {
     StructureParticipant* structure_;
     AeroelasticSettings settings_;
     PseudoTimeSolver pseudo_time_solver_; // the case's, after time.start's steps
+    bool extrapolate_start_;              // the case's subiteration_start, after them
     long long step_ = 0;
     double mesh_time_ = 0.0;                       // the time the mesh nodes are at
     Eigen::VectorXd forces_;                       // Q_n

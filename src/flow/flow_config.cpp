@@ -90,8 +90,9 @@ void set_speed_index(FlowCase& c, double speed_index) {
 
 namespace {
 // time.start: the first steps' sub-iterations; what it leaves out is the run's.
-void read_start_subiterations(const ConfigSection& start, TimeSettings& t) {
-    start.allow_only({"steps", "pseudo_time_solver", "cfl", "max_subiterations"});
+void read_start_subiterations(const ConfigSection& start, TimeSettings& t, bool run_extrapolates) {
+    start.allow_only({"steps", "pseudo_time_solver", "cfl", "max_subiterations",
+                      "subiteration_drop_orders", "subiteration_start"});
     StartSubiterations& s = t.start;
     s.steps = start.required_count("steps", 1);
     try {
@@ -106,6 +107,15 @@ void read_start_subiterations(const ConfigSection& start, TimeSettings& t) {
     s.cfl = start.number("cfl", t.cfl);
     positive(start, "cfl", s.cfl, "dimensionless");
     s.max_subiterations = start.count("max_subiterations", t.max_subiterations, 1);
+    s.subiteration_drop_orders =
+        start.number("subiteration_drop_orders", t.subiteration_drop_orders);
+    positive(start, "subiteration_drop_orders", s.subiteration_drop_orders, "orders of magnitude");
+    const std::string kind =
+        start.text("subiteration_start", run_extrapolates ? "extrapolated" : "previous_step");
+    if (kind != "previous_step" && kind != "extrapolated")
+        start.fail("subiteration_start",
+                   "unknown start '" + kind + "' (valid: previous_step, extrapolated)");
+    s.extrapolate_start = kind == "extrapolated";
 }
 } // namespace
 
@@ -354,7 +364,8 @@ FlowCase read_flow_case(const ConfigSection& root) {
             time.number("unconverged_below_orders", t.unconverged_below_orders);
         positive(time, "unconverged_below_orders", t.unconverged_below_orders,
                  "orders of magnitude");
-        if (time.has("start")) read_start_subiterations(time.section("start"), t);
+        if (time.has("start"))
+            read_start_subiterations(time.section("start"), t, flow.extrapolate_start);
     } else if (time.has("start")) {
         time.fail("start", "is for unsteady runs (the sub-iterations of the first steps)");
     }

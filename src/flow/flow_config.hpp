@@ -19,7 +19,8 @@
 //                max_iterations, residual_drop_orders,                      (steady)
 //                time_step, steps, max_subiterations, subiteration_drop_orders,
 //                max_unconverged_steps, unconverged_below_orders,           (unsteady)
-//                start: {steps, pseudo_time_solver, cfl, max_subiterations}}
+//                start: {steps, pseudo_time_solver, cfl, max_subiterations,
+//                        subiteration_drop_orders, subiteration_start}}
 //   motion:     {type: none | spin, spin_rate, centre_of_mass}               (prescribed)
 //   forces:     {marker, reference_point, reference_area, reference_length}
 // Angles are given in degrees in the file and converted to radians here.
@@ -37,12 +38,16 @@ namespace spinflex {
 // Unsteady: the sub-iterations of the first steps when they differ from the rest's
 // (time.start): an impulsive start (the paper's missile: the steady flow on the mesh
 // bent to eta_1 = 1) that stalls Newton-Krylov on the medium mesh is taken by LU-SGS,
-// the steps after it by Newton-Krylov, more accurate per unit of work once past it.
+// the steps after it by Newton-Krylov, more accurate per unit of work once past it. Its
+// steps end on their residual drop alone: a stop on Q (aeroelastic.force_tolerance) is
+// for the steps after it.
 struct StartSubiterations {
     int steps = 0; // the steps 1 .. steps use these settings (0: no start phase)
     PseudoTimeSolver pseudo_time_solver = PseudoTimeSolver::lu_sgs;
     double cfl = 10.0;
     int max_subiterations = 20;
+    double subiteration_drop_orders = 3.0; // (default: the run's)
+    bool extrapolate_start = false;        // subiteration_start (default: the run's)
 };
 
 struct TimeSettings {

@@ -171,6 +171,8 @@ class FlowSolver {
     const FlowSettings& settings() const { return settings_; }
     // The pseudo-time solver of the next iterations (an unsteady run's start phase).
     void set_pseudo_time_solver(PseudoTimeSolver solver) { settings_.pseudo_time_solver = solver; }
+    // Whether the next physical steps start from the extrapolation (FlowSettings).
+    void set_extrapolated_start(bool extrapolate) { settings_.extrapolate_start = extrapolate; }
 
     // One pseudo-time iteration (steady, or a sub-iteration of the current physical
     // step): LU-SGS or a Newton-Krylov step. Returns the residual of the state it started
