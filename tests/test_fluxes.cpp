@@ -148,9 +148,10 @@ TEST(BoundaryStates, FarFieldKeepsTheFreeStreamAndWallsCarryNoMass) {
 }
 
 namespace {
-// The fluxes as their papers write them, one operation per symbol (divisions included),
-// against which the solver's forms (fewer divisions, the physical fluxes inlined) are
-// checked.
+// The fluxes as their papers write them, one operation per symbol: AUSM+'s split
+// functions by the sign of the wave, Roe's as in the solver today. A guard for faster
+// rewrites of the solver's forms (one with fewer divisions was checked this way in session
+// 17 and not kept: 1 % of a wing step).
 double harten(double lambda, double delta) {
     const double magnitude = std::abs(lambda);
     return magnitude >= delta ? magnitude : (lambda * lambda + delta * delta) / (2.0 * delta);

@@ -89,6 +89,17 @@ void set_speed_index(FlowCase& c, double speed_index) {
 }
 
 namespace {
+// subiteration_start (numerics and time.start): true for extrapolated, false for
+// previous_step; the default when the key is absent.
+bool extrapolated_start(const ConfigSection& section, bool by_default) {
+    const std::string kind =
+        section.text("subiteration_start", by_default ? "extrapolated" : "previous_step");
+    if (kind != "previous_step" && kind != "extrapolated")
+        section.fail("subiteration_start",
+                     "unknown start '" + kind + "' (valid: previous_step, extrapolated)");
+    return kind == "extrapolated";
+}
+
 // time.start: the first steps' sub-iterations; what it leaves out is the run's.
 void read_start_subiterations(const ConfigSection& start, TimeSettings& t, bool run_extrapolates) {
     start.allow_only({"steps", "pseudo_time_solver", "cfl", "max_subiterations",
@@ -110,12 +121,7 @@ void read_start_subiterations(const ConfigSection& start, TimeSettings& t, bool 
     s.subiteration_drop_orders =
         start.number("subiteration_drop_orders", t.subiteration_drop_orders);
     positive(start, "subiteration_drop_orders", s.subiteration_drop_orders, "orders of magnitude");
-    const std::string kind =
-        start.text("subiteration_start", run_extrapolates ? "extrapolated" : "previous_step");
-    if (kind != "previous_step" && kind != "extrapolated")
-        start.fail("subiteration_start",
-                   "unknown start '" + kind + "' (valid: previous_step, extrapolated)");
-    s.extrapolate_start = kind == "extrapolated";
+    s.extrapolate_start = extrapolated_start(start, run_extrapolates);
 }
 } // namespace
 
@@ -249,11 +255,7 @@ FlowCase read_flow_case(const ConfigSection& root) {
                           "order 2 and freeze_limiter_after_orders (else use newton_krylov)");
         flow.limiter_subiterations =
             numerics.count("limiter_subiterations", flow.limiter_subiterations, 0);
-        const std::string start = numerics.text("subiteration_start", "previous_step");
-        if (start != "previous_step" && start != "extrapolated")
-            numerics.fail("subiteration_start",
-                          "unknown start '" + start + "' (valid: previous_step, extrapolated)");
-        flow.extrapolate_start = start == "extrapolated";
+        flow.extrapolate_start = extrapolated_start(numerics, false);
         flow.krylov_iterations =
             numerics.count("krylov_iterations", flow.krylov_iterations, 1, 1000);
         flow.preconditioner = numerics.text("preconditioner", flow.preconditioner);
