@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 
 namespace spinflex {
@@ -23,14 +24,103 @@ FlowVector as_flow_vector(const double* u) {
     return {u[0], u[1], u[2], u[3], u[4]};
 }
 
-// target += sign * (block x) for a row-major 5 x 5 block of float or double entries.
-template <class Entry>
-void add_block_product(const Entry* block, double sign, const double* x, double* target) {
-    for (int r = 0; r < 5; ++r) {
-        double a = 0.0;
-        for (int c = 0; c < 5; ++c)
-            a += double(block[5 * r + c]) * x[c];
-        target[r] += sign * a;
+// Rows 0-3 of a 5-vector as one 4-wide vector (row 4 a scalar): GCC's generic vectors give
+// packed arithmetic in any build (two SSE2 halves by default, one AVX2 register in the
+// AVX2 clone), the same operations in the same order in every clone, so the same bits.
+// Only references cross functions (a vector by value would change the ABI between clones).
+using Vector4 = double __attribute__((vector_size(32)));
+using FloatVector4 = float __attribute__((vector_size(16)));
+
+// Every 5 x 5 block below (face blocks, diagonal blocks, ILU factors) is stored as float
+// and column-major, entry (r, c) at 5 c + r, so that a product takes each column's rows
+// 0-3 as one vector. Float: the blocks are a preconditioner's or a defect correction's
+// approximate operator, and their products are bound by memory bandwidth.
+[[gnu::always_inline]] inline void load_column(const float* column, Vector4& head) {
+    FloatVector4 narrow;
+    std::memcpy(&narrow, column, sizeof narrow);
+    head = __builtin_convertvector(narrow, Vector4);
+}
+
+// (head, tail) -= B x, column by column. The sums stay in registers: summed into the
+// target in memory, each store had to be read back before the next block's loads (the
+// compiler cannot rule out that they alias), half of a block ILU solve's time.
+[[gnu::always_inline]] inline void subtract_block_product(const float* block, const double* x,
+                                                          Vector4& head, double& tail) {
+    for (int c = 0; c < 5; ++c) {
+        Vector4 column;
+        load_column(block + 5 * c, column);
+        head -= column * x[c];
+        tail -= double(block[5 * c + 4]) * x[c];
+    }
+}
+
+// target += sign * (B x).
+void add_block_product(const float* block, double sign, const double* x, double* target) {
+    Vector4 head{};
+    double tail = 0.0;
+    subtract_block_product(block, x, head, tail);
+    for (int r = 0; r < 4; ++r)
+        target[r] -= sign * head[r];
+    target[4] -= sign * tail;
+}
+
+// The same 5 x 5 block as an Eigen matrix and back.
+using StoredBlock = Eigen::Matrix<float, 5, 5, Eigen::ColMajor>;
+Block5 stored_block(const float* block) {
+    return Eigen::Map<const StoredBlock>(block).cast<double>();
+}
+void store_block(const Block5& value, float* block) {
+    Eigen::Map<StoredBlock> stored(block);
+    stored = value.cast<float>();
+}
+
+struct IluFactors {
+    Index rows;
+    const Index* offsets;          // row p's entries: [offsets[p], offsets[p + 1])
+    const Index* columns;          // positions, ascending within a row
+    const float* values;           // 25 per entry, column-major
+    const float* diagonal_inverse; // 25 per row, column-major
+};
+
+// y := (LU)^-1 y in place, y in the factors' order: L z = y (unit diagonal), then U y = z,
+// each row's sum in registers (see subtract_block_product).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void solve_block_ilu(const IluFactors& factors, double* y) {
+    for (Index p = 0; p < factors.rows; ++p) {
+        double* yp = y + std::size_t(p) * 5;
+        Vector4 head;
+        std::memcpy(&head, yp, sizeof head);
+        double tail = yp[4];
+        for (Index e = factors.offsets[p]; e < factors.offsets[p + 1] && factors.columns[e] < p;
+             ++e)
+            subtract_block_product(factors.values + std::size_t(e) * 25,
+                                   y + std::size_t(factors.columns[e]) * 5, head, tail);
+        std::memcpy(yp, &head, sizeof head);
+        yp[4] = tail;
+    }
+    for (Index p = factors.rows - 1; p >= 0; --p) {
+        double* yp = y + std::size_t(p) * 5;
+        Vector4 head;
+        std::memcpy(&head, yp, sizeof head);
+        double tail = yp[4];
+        for (Index e = factors.offsets[p + 1] - 1;
+             e >= factors.offsets[p] && factors.columns[e] > p; --e)
+            subtract_block_product(factors.values + std::size_t(e) * 25,
+                                   y + std::size_t(factors.columns[e]) * 5, head, tail);
+        const float* inverse = factors.diagonal_inverse + std::size_t(p) * 25;
+        const double z[5] = {head[0], head[1], head[2], head[3], tail};
+        Vector4 solved_head{};
+        double solved_tail = 0.0;
+        for (int c = 0; c < 5; ++c) {
+            Vector4 column;
+            load_column(inverse + 5 * c, column);
+            solved_head += column * z[c];
+            solved_tail += double(inverse[5 * c + 4]) * z[c];
+        }
+        std::memcpy(yp, &solved_head, sizeof solved_head);
+        yp[4] = solved_tail;
     }
 }
 } // namespace
@@ -104,9 +194,8 @@ void FlowSolver::build_block_jacobian() {
             right);
         left *= area, right *= area;
         // R_o += F |S|, R_j -= F |S|: d R_o / d U_j = right, d R_j / d U_o = -left.
-        float* store = &face_blocks_[std::size_t(f) * 50];
-        for (int e = 0; e < 25; ++e)
-            store[e] = float(left.data()[e]), store[25 + e] = float(right.data()[e]);
+        store_block(left, &face_blocks_[std::size_t(f) * 50]);
+        store_block(right, &face_blocks_[std::size_t(f) * 50 + 25]);
         diagonal[o] += left;
         if (j < owned) diagonal[j] -= right;
     }
@@ -116,19 +205,15 @@ void FlowSolver::build_block_jacobian() {
         for (Index i = 0; i < owned; ++i) {
             const Block fluxes = diagonal[i] - Block::Identity() * (pseudo_time_term_[i] +
                                                                     unsteady * mesh.cell_volume[i]);
-            for (int e = 0; e < 25; ++e)
-                diagonal_fluxes_[std::size_t(i) * 25 + e] = fluxes.data()[e];
+            store_block(fluxes, &diagonal_fluxes_[std::size_t(i) * 25]);
         }
     }
     if (settings_.preconditioner == "block_ilu") {
         factor_block_ilu(diagonal);
         return;
     }
-    for (Index i = 0; i < owned; ++i) {
-        const Block inverse = diagonal[i].inverse();
-        for (int e = 0; e < 25; ++e)
-            diagonal_inverse_[std::size_t(i) * 25 + e] = inverse.data()[e];
-    }
+    for (Index i = 0; i < owned; ++i)
+        store_block(diagonal[i].inverse(), &diagonal_inverse_[std::size_t(i) * 25]);
 }
 
 // The streamwise order of the block ILU's elimination: the owned cells by the centroid's
@@ -154,7 +239,7 @@ void FlowSolver::set_streamwise_ilu_sequence() {
 // Block ILU(0) on the face graph of the owned cells, stored and eliminated in the order
 // of ilu_sequence_ (contiguous in memory, for the solve's sweeps): row p (the cell
 // ilu_sequence_[p]) holds L_pk (k < p) and U_pj (j > p) as float, columns as positions,
-// and diagonal_inverse_ U_pp^-1 as double.
+// and diagonal_inverse_ U_pp^-1, also as float (column-major, as every block here).
 void FlowSolver::factor_block_ilu(const std::vector<Block5>& diagonal) {
     const Mesh& mesh = distributed_.mesh;
     const Index owned = mesh.owned_cell_count;
@@ -194,24 +279,21 @@ void FlowSolver::factor_block_ilu(const std::vector<Block5>& diagonal) {
         for (Index e = begin; e < end; ++e) {
             const Index f = ilu_faces_[e];
             const bool owner = mesh.face_owner[f] == i;
-            const float* block = &face_blocks_[std::size_t(f) * 50 + (owner ? 25 : 0)];
-            for (int c = 0; c < 25; ++c)
-                values[e - begin].data()[c] = (owner ? 1.0 : -1.0) * double(block[c]);
+            values[e - begin] = (owner ? 1.0 : -1.0) *
+                                stored_block(&face_blocks_[std::size_t(f) * 50 + (owner ? 25 : 0)]);
         }
         Block pivot = diagonal[i];
         for (Index e = begin; e < end; ++e) {
             const Index k = ilu_columns_[e];
             if (k >= p) break;
             // L_pk = A_pk U_kk^-1; then A_pj -= L_pk U_kj for the j > k of row k in row p.
-            const Eigen::Map<const Block> inverse_kk(&diagonal_inverse_[std::size_t(k) * 25]);
-            values[e - begin] = values[e - begin] * inverse_kk;
+            values[e - begin] =
+                values[e - begin] * stored_block(&diagonal_inverse_[std::size_t(k) * 25]);
             const Block& l = values[e - begin];
             for (Index q = ilu_offsets_[k]; q < ilu_offsets_[k + 1]; ++q) {
                 const Index j = ilu_columns_[q];
                 if (j <= k) continue;
-                Block u;
-                for (int c = 0; c < 25; ++c)
-                    u.data()[c] = double(ilu_values_[std::size_t(q) * 25 + c]);
+                const Block u = stored_block(&ilu_values_[std::size_t(q) * 25]);
                 if (j == p) {
                     pivot -= l * u;
                     continue;
@@ -220,12 +302,9 @@ void FlowSolver::factor_block_ilu(const std::vector<Block5>& diagonal) {
                     if (ilu_columns_[r] == j) values[r - begin] -= l * u;
             }
         }
-        const Block inverse = pivot.inverse();
-        for (int c = 0; c < 25; ++c)
-            diagonal_inverse_[std::size_t(p) * 25 + c] = inverse.data()[c];
+        store_block(pivot.inverse(), &diagonal_inverse_[std::size_t(p) * 25]);
         for (Index e = begin; e < end; ++e)
-            for (int c = 0; c < 25; ++c)
-                ilu_values_[std::size_t(e) * 25 + c] = float(values[e - begin].data()[c]);
+            store_block(values[e - begin], &ilu_values_[std::size_t(e) * 25]);
     }
 }
 
@@ -235,26 +314,9 @@ void FlowSolver::block_ilu_solve(const std::vector<double>& rhs, std::vector<dou
     y.resize(std::size_t(owned) * 5);
     for (Index p = 0; p < owned; ++p)
         std::copy_n(&rhs[std::size_t(ilu_sequence_[p]) * 5], 5, &y[std::size_t(p) * 5]);
-    auto subtract = [&](Index e, double* target) {
-        add_block_product(&ilu_values_[std::size_t(e) * 25], -1.0,
-                          &y[std::size_t(ilu_columns_[e]) * 5], target);
-    };
-    for (Index p = 0; p < owned; ++p) // L z = b (unit diagonal)
-        for (Index e = ilu_offsets_[p]; e < ilu_offsets_[p + 1] && ilu_columns_[e] < p; ++e)
-            subtract(e, &y[std::size_t(p) * 5]);
-    for (Index p = owned - 1; p >= 0; --p) { // U y = z
-        double* yp = &y[std::size_t(p) * 5];
-        for (Index e = ilu_offsets_[p]; e < ilu_offsets_[p + 1]; ++e)
-            if (ilu_columns_[e] > p) subtract(e, yp);
-        const double* inverse = &diagonal_inverse_[std::size_t(p) * 25];
-        double solved[5];
-        for (int r = 0; r < 5; ++r) {
-            solved[r] = 0.0;
-            for (int c = 0; c < 5; ++c)
-                solved[r] += inverse[5 * r + c] * yp[c];
-        }
-        std::copy_n(solved, 5, yp);
-    }
+    solve_block_ilu({owned, ilu_offsets_.data(), ilu_columns_.data(), ilu_values_.data(),
+                     diagonal_inverse_.data()},
+                    y.data());
     x.resize(std::size_t(owned) * 5);
     for (Index p = 0; p < owned; ++p)
         std::copy_n(&y[std::size_t(p) * 5], 5, &x[std::size_t(ilu_sequence_[p]) * 5]);
@@ -309,13 +371,9 @@ void FlowSolver::block_sgs_solve(const std::vector<double>& rhs, std::vector<dou
             const float* block = &face_blocks_[std::size_t(f) * 50 + (owner ? 25 : 0)];
             add_block_product(block, owner ? -1.0 : 1.0, &x[std::size_t(j) * 5], sum);
         }
-        const double* inverse = &diagonal_inverse_[std::size_t(i) * 25];
-        for (int r = 0; r < 5; ++r) {
-            double a = 0.0;
-            for (int c = 0; c < 5; ++c)
-                a += inverse[5 * r + c] * sum[c];
-            x[std::size_t(i) * 5 + r] = a;
-        }
+        double* xi = &x[std::size_t(i) * 5];
+        std::fill_n(xi, 5, 0.0);
+        add_block_product(&diagonal_inverse_[std::size_t(i) * 25], 1.0, sum, xi);
     };
     for (int sweep = 0; sweep < sweeps; ++sweep) {
         for (Index i = 0; i < owned; ++i)

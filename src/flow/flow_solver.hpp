@@ -313,10 +313,11 @@ class FlowSolver {
     std::vector<double> surface_pressure_; // per boundary face, of the last evaluated state
     bool surface_current_ = false;         // surface_pressure_ is that of state_
     bool record_surface_ = false;          // compute_residual records surface_pressure_
-    std::vector<float> face_blocks_;       // block preconditioner: 2 x 25 per interior face
-    std::vector<double> diagonal_inverse_; // and 25 per owned cell
-    std::vector<double> diagonal_fluxes_;  // krylov_first_order_jacobian: the diagonal's flux part
-    std::vector<double> product_input_;    // its product's input with the ghost cells
+    // Block preconditioner, every 5 x 5 block float and column-major (block_preconditioner.cpp)
+    std::vector<float> face_blocks_;      // 2 x 25 per interior face
+    std::vector<float> diagonal_inverse_; // and 25 per owned cell
+    std::vector<float> diagonal_fluxes_;  // krylov_first_order_jacobian: the diagonal's flux part
+    std::vector<double> product_input_;   // its product's input with the ghost cells
     struct NewtonBuffers { // a Newton step's vectors, kept for the next (no page faults)
         std::vector<double> base_state, base_primitives, base_residual, weight, volume_scale, rhs,
             correction, b;
