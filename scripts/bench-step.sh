@@ -17,11 +17,13 @@
 # preconditioner_refresh_steps (K), all from U^n, then the last two from the extrapolated
 # start (the missile's case file is extrapolated_kept_K_steps);
 # against bench_flow's LU-SGS iteration (second order, limiter active, the case's flux) on
-# the same mesh. Alternated REPEATS times; the best of each is reported.
+# the same mesh, measured right before each variant's run. Alternated REPEATS times; the
+# best of each is reported, divided by the best LU-SGS iteration of the invocation and by
+# the best of those measured next to the variant (the machine's speed drifts).
 #   usage: scripts/bench-step.sh [--wing] [STEPS (default 30)] [REPEATS (default 2)]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
+if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
 wing=0
 if [ "${1:-}" = "--wing" ]; then wing=1; shift; fi
 steps=${1:-30}
@@ -107,23 +109,27 @@ PY
 }
 best() { sort -g | head -1; }
 : > "$work/lusgs.txt"
-for variant in $variants; do : > "$work/$variant.txt"; done
+for variant in $variants; do : > "$work/$variant.txt"; : > "$work/lusgs_$variant.txt"; done
+# One LU-SGS measurement right before each variant's run: the machine's speed drifts over
+# an invocation (15-30 % here), so each variant is also divided by its neighbours' best.
 for repeat in $(seq "$repeats"); do
-  "${mpirun[@]}" "$build/bench/bench_flow" "$mesh" --flux "$flux" --order 2 --iterations 40 |
-    sed -n 's/.*: \([0-9.e+-]*\) s per iteration.*/\1/p' >> "$work/lusgs.txt"
   for variant in $variants; do
+    "${mpirun[@]}" "$build/bench/bench_flow" "$mesh" --flux "$flux" --order 2 --iterations 40 |
+      sed -n 's/.*: \([0-9.e+-]*\) s per iteration.*/\1/p' | tee -a "$work/lusgs.txt" >> "$work/lusgs_$variant.txt"
     "${mpirun[@]}" "$build/spinflex" run "$work/$variant.yaml" > "$work/$variant.log"
     summarise "$variant" >> "$work/$variant.txt"
   done
 done
 lusgs=$(best < "$work/lusgs.txt")
 cells=$(sed -n "s/.*[( ]\([0-9][0-9]*\) cells.*/\1/p" "$work/newton_step.log" | head -1)
-echo "$label (${cells:-?} cells), 2 ranks: one steady LU-SGS iteration $lusgs s (best of $repeats)"
+echo "$label (${cells:-?} cells), 2 ranks: one steady LU-SGS iteration $lusgs s (best of all $(wc -l < "$work/lusgs.txt") measurements)"
 for variant in $variants; do
+  neighbour=$(best < "$work/lusgs_$variant.txt")
   sort -g "$work/$variant.txt" | head -1 | while read -r all after evaluations_all evaluations_after orders; do
     label=${variant/kept/kept_${kept}_steps}
-    printf '%-20s steps 1-%d: %.3f s/step = %.1f LU-SGS iterations (%.1f residual evaluations); steps 11-%d: %.3f s/step = %.1f LU-SGS iterations (%.1f evaluations); least drop %.2f orders\n' \
+    printf '%-20s steps 1-%d: %.3f s/step = %.1f LU-SGS iterations (%.1f residual evaluations); steps 11-%d: %.3f s/step = %.1f LU-SGS iterations (%.1f evaluations; %.1f of the LU-SGS iteration measured next to it, %.4f s); least drop %.2f orders\n' \
       "$label" "$steps" "$all" "$(awk -v a="$all" -v b="$lusgs" 'BEGIN { print a / b }')" "$evaluations_all" "$steps" "$after" \
-      "$(awk -v a="$after" -v b="$lusgs" 'BEGIN { print a / b }')" "$evaluations_after" "$orders"
+      "$(awk -v a="$after" -v b="$lusgs" 'BEGIN { print a / b }')" "$evaluations_after" \
+      "$(awk -v a="$after" -v b="$neighbour" 'BEGIN { print a / b }')" "$neighbour" "$orders"
   done
 done

@@ -3,7 +3,8 @@
 // two 5x5 blocks by one-sided finite differences of the flux in the conservative
 // variables of either cell (boundary faces: of the boundary flux in the interior state),
 // plus the pseudo-time and BDF terms on the diagonal; solved approximately by symmetric
-// block Gauss-Seidel sweeps over the owned cells (ghost corrections lagged, i.e. zero).
+// block Gauss-Seidel sweeps over the owned cells (ghost corrections lagged, i.e. zero) or
+// by its block ILU(0), or applied as the operator of a defect correction.
 // Closer to the second-order residual's Jacobian than the scalar LU-SGS matrix, whose
 // off-diagonal dissipation is the spectral radius (Rusanov) instead of the flux's own.
 #include "flow/flow_solver.hpp"
