@@ -110,18 +110,9 @@ void solve_block_ilu(const IluFactors& factors, double* y) {
              e >= factors.offsets[p] && factors.columns[e] > p; --e)
             subtract_block_product(factors.values + std::size_t(e) * 25,
                                    y + std::size_t(factors.columns[e]) * 5, head, tail);
-        const float* inverse = factors.diagonal_inverse + std::size_t(p) * 25;
         const double z[5] = {head[0], head[1], head[2], head[3], tail};
-        Vector4 solved_head{};
-        double solved_tail = 0.0;
-        for (int c = 0; c < 5; ++c) {
-            Vector4 column;
-            load_column(inverse + 5 * c, column);
-            solved_head += column * z[c];
-            solved_tail += double(inverse[5 * c + 4]) * z[c];
-        }
-        std::memcpy(yp, &solved_head, sizeof solved_head);
-        yp[4] = solved_tail;
+        std::fill_n(yp, 5, 0.0);
+        add_block_product(factors.diagonal_inverse + std::size_t(p) * 25, 1.0, z, yp);
     }
 }
 } // namespace
