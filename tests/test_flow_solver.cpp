@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 using namespace spinflex;
 using spinflex::test::output_dir;
@@ -850,6 +851,95 @@ TEST(FlowSolver, LuSgsThenNewtonKrylovConvergesTheProblemLuSgsFreezesInFewerIter
                     difference);
     EXPECT_LT(difference, 1e-7);
     EXPECT_LT(hybrid.after_freeze * 5, lu_sgs.after_freeze);
+}
+
+namespace {
+// A supersonic free stream (Mach 3 along x, rho = p = 1) through a row of 12 x 3 cells
+// (one layer), one cell near x = 0.5 emptied to `fraction` of the free stream's density
+// and pressure at the free stream's velocity (see empty_the_cell): a blunt base's
+// expansion in a start.
+struct NearVacuumCell {
+    DistributedMesh distributed;
+    FlowSettings settings;
+    Index cell = -1; // local index of the emptied cell, or -1 on the ranks without it
+};
+
+NearVacuumCell near_vacuum_cell() {
+    const std::string path = output_dir() + "/row_12.su2";
+    if (world().is_root()) test::write_box_su2(path, 12, 3, 1, 1.0, 0.25, 1.0 / 12);
+    world().barrier();
+    NearVacuumCell row{distribute_mesh(world(), path), {}, -1};
+    const double speed = 3.0 * std::sqrt(row.settings.gas.gamma);
+    row.settings.freestream = {1.0, {speed, 0.0, 0.0}, 1.0};
+    row.settings.order = 1;
+    row.settings.boundaries = {{"xmin", BoundaryKind::supersonic_inflow},
+                               {"xmax", BoundaryKind::supersonic_outflow},
+                               {"sides", BoundaryKind::slip_wall}};
+    const Mesh& mesh = row.distributed.mesh;
+    for (Index c = 0; c < mesh.owned_cell_count; ++c)
+        if (norm(mesh.cell_centroid[c] - Vec3{0.5 - 1.0 / 24, 0.125, 1.0 / 24}) < 1e-9)
+            row.cell = c;
+    return row;
+}
+
+void empty_the_cell(FlowSolver& solver, const NearVacuumCell& row, double density_fraction,
+                    double pressure_fraction) {
+    if (row.cell < 0) return;
+    Primitive q = row.settings.freestream;
+    q.density *= density_fraction, q.pressure *= pressure_fraction;
+    const FlowVector u = conservative(q, row.settings.gas);
+    std::copy(u.begin(), u.end(), &solver.state()[std::size_t(row.cell) * 5]);
+}
+
+double least_pressure(const FlowSolver& solver) {
+    double least = std::numeric_limits<double>::infinity();
+    for (Index c = 0; c < solver.mesh().owned_cell_count; ++c)
+        least = std::min(
+            least, primitive(&solver.state()[std::size_t(c) * 5], solver.settings().gas).pressure);
+    return -world().max(-least);
+}
+} // namespace
+
+TEST(FlowSolver, ACellEmptiedToNearVacuumRefillsInAFewLuSgsIterations) {
+    // The bounded update halves or doubles a cell's density and pressure at most; below
+    // 1e-3 of the free stream's it may rise by that much instead. From 1e-20 of the free
+    // stream, doubling alone cannot reach half the free stream's pressure in fewer than
+    // log2(0.5e20) = 66 iterations (it took more than 100; on the coarse missile a base
+    // corner cell at 1e-33 Pa stalled a steady run); with the allowance 19.
+    NearVacuumCell row = near_vacuum_cell();
+    FlowSolver solver(world(), row.distributed, row.settings);
+    empty_the_cell(solver, row, 1e-20, 1e-20);
+    ASSERT_LT(least_pressure(solver), 1e-19);
+    int iterations = 0;
+    while (iterations < 100 && least_pressure(solver) < 0.5) {
+        solver.iterate(5.0);
+        ++iterations;
+    }
+    std::printf("[ info ] a cell at 1e-20 of the free stream: %d LU-SGS iterations to half its "
+                "pressure\n",
+                iterations);
+    EXPECT_LE(iterations, 30);
+    for (int more = 0; more < 200; ++more)
+        solver.iterate(5.0);
+    EXPECT_NEAR(least_pressure(solver), 1.0, 1e-10); // and the free stream is its solution
+}
+
+TEST(FlowSolver, TheBlockJacobianOfACellNearVacuumIsFinite) {
+    // Rho E of a cell moving at Mach 3e5 is all kinetic (p / rho E = 4e-11): a difference
+    // of its momentum by 1e-7 of rho (|V| + c) turned the pressure negative and the block
+    // NaN, and the NaN filled the block ILU (every Newton step then fell back to LU-SGS).
+    // Differences in the primitive variables keep every state positive.
+    NearVacuumCell row = near_vacuum_cell();
+    row.settings.pseudo_time_solver = PseudoTimeSolver::newton_krylov;
+    row.settings.preconditioner = "block_ilu";
+    row.settings.krylov_first_order_jacobian = true; // the assembled blocks only, no products
+    row.settings.flux = "ausm_plus";                 // the missile's: its sound speed of p
+    FlowSolver solver(world(), row.distributed, row.settings);
+    empty_the_cell(solver, row, 1e-3, 1e-13); // the free stream's velocity: Mach 3e5
+    for (int iteration = 0; iteration < 3; ++iteration)
+        solver.iterate(5.0);
+    EXPECT_EQ(solver.krylov_fallbacks(), 0);
+    EXPECT_GT(least_pressure(solver), 0.0);
 }
 
 TEST(FlowSolver, ForcesOfAUniformPressure) {

@@ -1,16 +1,14 @@
 # Steady flow about the rigid X-X missile at M = 2.5, 8 km (ISA), alpha = 2.07 deg, as
 # the starting solution of the aeroelastic runs (Li & Ye 2019, section 4). Euler, AUSM+.
 # Mesh: scripts/mesh.sh missile medium (the paper-size mesh, 399 462 cells). The settings
-# are the coarse case's but for the freeze. NOT converging (session 9, 2 ranks, the mesh
-# of fingerprint 6cead197c57609f1): with a freeze at 2.5
-# orders the LU-SGS stalls 2.4 orders below the first second-order residual (CX 0.32543
-# after 1050 iterations), the freeze never comes and Newton never starts; with the freeze
-# at 2.0 (here) Newton-Krylov at CFL 1000 stalls at 2.07 orders (CX 0.32834, CZ 0.60336,
-# settled to 1e-5 by iteration 500; CX 0.9 % above the live limiter's stalled value). Session
-# 8's medium flow (scripts/bench-coupling.sh, the coarse settings of then) converged 6
-# orders in 1079 iterations (CX 0.3247); its mesh's fingerprint was not recorded. The
-# coupled medium runs start from this flow (593 iterations); the impulsive start from
-# eta_1 = 1 outweighs the 0.1 % in CZ. A robust steady start is issue 12's (part 2).
+# are the coarse case's but for the freeze at 2.0 orders. Converges (session 20, 2 ranks,
+# the mesh of fingerprint 6cead197c57609f1): 6.56 orders in 431 iterations (228 s beside
+# other jobs), CX 0.324559, CZ 0.602633, the live limiter's fixed point. Before session 20
+# it stalled at 2.07 orders (CX 0.32834, CZ 0.60336): a base-corner cell emptied by the
+# start could only double its pressure per update (limit_correction now lets a cell rise
+# by 1e-3 of the free stream's), and the refreeze at converged states only (0.01) stalled
+# at 4.2 orders after its first move; refrozen after every iteration (0.005), as the
+# coarse case, it converges (docs/validation.md, docs/performance.md session 20).
 case: missile_steady_medium
 mesh:
   file: mesh/missile_medium.msh
@@ -24,11 +22,11 @@ numerics:
   order: 2
   first_order_iterations: 200   # a robust start behind the blunt base
   freeze_limiter_after_orders: 2.0   # the limiter chatters below that; frozen, it converges
-  # and once converged, the limiter is refrozen at the solution (halfway to its new factors)
-  # until no factor moves by 0.01: the answer is then the live limiter's, whatever the
-  # partition or the moment of the freeze (frozen once: CX 5e-5 off, 1e-5 between 1 and 2
-  # ranks; refrozen: CX within about 1e-6)
-  limiter_refreeze_tolerance: 0.01
+  # and then the limiter is refrozen (halfway to the factors of the current state) after
+  # every Newton iteration until, at a converged state, no factor would move by 0.005: the
+  # answer is then the live limiter's, whatever the partition or the moment of the freeze.
+  limiter_refreeze_tolerance: 0.005
+  limiter_refreeze_every_iteration: true
   limiter: venkatakrishnan
   venkatakrishnan_k: 5.0
   # LU-SGS through the start and while the limiter settles, Newton-Krylov once it is

@@ -21,10 +21,6 @@ namespace spinflex {
 namespace {
 using Block = Block5;
 
-FlowVector as_flow_vector(const double* u) {
-    return {u[0], u[1], u[2], u[3], u[4]};
-}
-
 // Rows 0-3 of a 5-vector as one 4-wide vector (row 4 a scalar): GCC's generic vectors give
 // packed arithmetic in any build (two SSE2 halves by default, one AVX2 register in the
 // AVX2 clone), the same operations in the same order in every clone, so the same bits.
@@ -127,20 +123,43 @@ void FlowSolver::build_block_jacobian() {
     std::vector<Block5> diagonal(owned);
     for (Index i = 0; i < owned; ++i)
         diagonal[i] = Block::Identity() * (pseudo_time_term_[i] + unsteady * mesh.cell_volume[i]);
-    // d flux / d u by forward differences; flux_of(u) is the face flux per unit area and
-    // base its value at u.
-    auto derivative = [&](const double* u, const FlowVector& base, auto&& flux_of, Block& block) {
+    // d flux / d U by forward differences in the primitive variables, chained with the
+    // exact d q / d U; flux_of(q) is the face flux per unit area and base its value at q.
+    // Differences in U itself (as before) turned the pressure of a cell near vacuum
+    // negative and its block NaN: at the missile's base corner p / (rho E) fell below
+    // their 1e-7 step during a start, and the NaN filled the whole block ILU.
+    const double velocity_step = 1e-7 * reference_values_[1]; // m/s: 1e-7 (|V| + c) free stream
+    auto derivative = [&](const Primitive& q, const FlowVector& base, auto&& flux_of,
+                          Block& block) {
+        FlowVector by_primitive[5]; // d F / d (rho, u, v, w, p)
+        const double steps[5] = {1e-7 * q.density, velocity_step, velocity_step, velocity_step,
+                                 1e-7 * q.pressure};
         for (int k = 0; k < 5; ++k) {
-            FlowVector moved = as_flow_vector(u);
-            // Relative to the variable; a momentum may be near zero: then rho (|V| + c).
-            const bool momentum = k >= 1 && k <= 3;
-            const double size =
-                momentum ? std::max(std::abs(u[k]), u[0] * reference_values_[1]) : std::abs(u[k]);
-            const double h = 1e-7 * size;
-            moved[k] += h;
+            Primitive moved = q;
+            if (k == 0) moved.density += steps[0];
+            if (k == 1) moved.velocity.x += steps[1];
+            if (k == 2) moved.velocity.y += steps[2];
+            if (k == 3) moved.velocity.z += steps[3];
+            if (k == 4) moved.pressure += steps[4];
             const FlowVector f = flux_of(moved);
             for (int r = 0; r < 5; ++r)
-                block(r, k) = (f[r] - base[r]) / h;
+                by_primitive[k][r] = (f[r] - base[r]) / steps[k];
+        }
+        // d q / d U: rho' = rho'; u_i' = (m_i' - u_i rho') / rho;
+        // p' = (gamma - 1) (|u|^2 / 2 rho' - u . m' + E').
+        const double g1 = gas.gamma - 1.0, inverse_density = 1.0 / q.density;
+        const double u[3] = {q.velocity.x, q.velocity.y, q.velocity.z};
+        const double half_speed_squared = 0.5 * dot(q.velocity, q.velocity);
+        for (int r = 0; r < 5; ++r) {
+            const double dp = by_primitive[4][r] * g1;
+            double density_column = by_primitive[0][r] + dp * half_speed_squared;
+            for (int i = 0; i < 3; ++i) {
+                const double du = by_primitive[1 + i][r] * inverse_density;
+                density_column -= du * u[i];
+                block(r, 1 + i) = du - dp * u[i];
+            }
+            block(r, 0) = density_column;
+            block(r, 4) = dp;
         }
     };
     // The blocks of the flux at the reconstructed face states (second order, if asked):
@@ -154,36 +173,26 @@ void FlowSolver::build_block_jacobian() {
         const Vec3& x = mesh.face_centroid[f];
         if (f >= mesh.interior_face_count) {
             if (o >= owned) continue;
-            FlowVector inside = as_flow_vector(uo);
-            if (face_states) inside = conservative(reconstructed(o, x), gas);
+            const Primitive inside = face_states ? reconstructed(o, x) : primitive(uo, gas);
             const BoundaryKind kind = boundary_of(mesh.face_marker[f]);
-            auto flux_of = [&](const FlowVector& u) {
-                return boundary_flux(kind, primitive(u, gas), settings_.freestream, n, speed, flux_,
-                                     gas);
+            auto flux_of = [&](const Primitive& q) {
+                return boundary_flux(kind, q, settings_.freestream, n, speed, flux_, gas);
             };
             Block block;
-            derivative(inside.data(), flux_of(inside), flux_of, block);
+            derivative(inside, flux_of(inside), flux_of, block);
             diagonal[o] += block * area;
             continue;
         }
         const Index j = mesh.face_neighbour[f];
-        FlowVector left_state = as_flow_vector(uo),
-                   right_state = as_flow_vector(&state_[std::size_t(j) * 5]);
-        if (face_states) {
-            left_state = conservative(reconstructed(o, x), gas);
-            right_state = conservative(reconstructed(j, x), gas);
-        }
-        const double *ul = left_state.data(), *ur = right_state.data();
-        const Primitive qo = primitive(ul, gas), qj = primitive(ur, gas);
+        const Primitive qo = face_states ? reconstructed(o, x) : primitive(uo, gas);
+        const Primitive qj =
+            face_states ? reconstructed(j, x) : primitive(&state_[std::size_t(j) * 5], gas);
         const FlowVector base = flux_(qo, qj, n, speed, gas); // one base flux for both sides
         Block left, right;
         derivative(
-            ul, base,
-            [&](const FlowVector& u) { return flux_(primitive(u, gas), qj, n, speed, gas); }, left);
+            qo, base, [&](const Primitive& q) { return flux_(q, qj, n, speed, gas); }, left);
         derivative(
-            ur, base,
-            [&](const FlowVector& u) { return flux_(qo, primitive(u, gas), n, speed, gas); },
-            right);
+            qj, base, [&](const Primitive& q) { return flux_(qo, q, n, speed, gas); }, right);
         left *= area, right *= area;
         // R_o += F |S|, R_j -= F |S|: d R_o / d U_j = right, d R_j / d U_o = -left.
         store_block(left, &face_blocks_[std::size_t(f) * 50]);

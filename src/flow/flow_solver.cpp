@@ -458,13 +458,23 @@ void FlowSolver::lusgs_solve(const double* u, const double* q, const std::vector
 }
 
 // Scales a cell's correction so that density and pressure change by at most a factor 2
-// either way. Needed twice: the start from a uniform flow expands almost to vacuum
-// behind the missile's blunt base, where a full step would overshoot to negative
-// pressure; and inside the sweeps a large correction of one cell, passed through the
-// flux differences of its neighbours, would grow from cell to cell. Near convergence
-// the corrections are small and the limit does nothing.
+// either way, or rise by 1e-3 of the free stream's if that is more. Needed twice: the
+// start from a uniform flow expands almost to vacuum behind the missile's blunt base,
+// where a full step would overshoot to negative pressure; and inside the sweeps a large
+// correction of one cell, passed through the flux differences of its neighbours, would
+// grow from cell to cell. The additive rise is for a cell a transient emptied: doubling
+// alone took a base-corner cell of the coarse missile (a scratch steady run with two
+// nonlinear LU-SGS sweep pairs at CFL 40) back from 1e-33 Pa so slowly that the run
+// stalled at 3.4 orders, and it stalled the medium missile's frozen problem at 2.07
+// orders (6.2 orders with it). Near convergence the corrections are small and the limit
+// does nothing (the missile's least converged pressure is 1.8e-2 of the free stream's).
 void FlowSolver::limit_correction(const double* u, double* du) const {
     const Primitive old = primitive(u, settings_.gas);
+    const Primitive& freestream = settings_.freestream;
+    constexpr double rise_of_freestream = 1e-3;
+    auto rise_bound = [&](double value, double freestream_value) {
+        return std::max(2.0 * value, value + rise_of_freestream * freestream_value);
+    };
     double factor = 1.0;
     for (int attempt = 0;; ++attempt, factor *= 0.5) {
         if (attempt == 60 || !std::isfinite(du[0] + du[1] + du[2] + du[3] + du[4])) {
@@ -475,8 +485,10 @@ void FlowSolver::limit_correction(const double* u, double* du) const {
         for (int k = 0; k < 5; ++k)
             trial[k] = u[k] + factor * du[k];
         const Primitive q = primitive(trial, settings_.gas);
-        if (q.density > 0.5 * old.density && q.density < 2.0 * old.density &&
-            q.pressure > 0.5 * old.pressure && q.pressure < 2.0 * old.pressure)
+        if (q.density > 0.5 * old.density &&
+            q.density < rise_bound(old.density, freestream.density) &&
+            q.pressure > 0.5 * old.pressure &&
+            q.pressure < rise_bound(old.pressure, freestream.pressure))
             break;
     }
     if (factor == 1.0) return;
