@@ -855,9 +855,9 @@ TEST(FlowSolver, LuSgsThenNewtonKrylovConvergesTheProblemLuSgsFreezesInFewerIter
 
 namespace {
 // A supersonic free stream (Mach 3 along x, rho = p = 1) through a row of 12 x 3 cells
-// (one layer), one cell near x = 0.5 emptied to `fraction` of the free stream's density
-// and pressure at the free stream's velocity (see empty_the_cell): a blunt base's
-// expansion in a start.
+// (one layer), one cell near x = 0.5 that empty_the_cell sets to fractions of the free
+// stream's density and pressure at the free stream's velocity: a blunt base's expansion
+// in a start.
 struct NearVacuumCell {
     DistributedMesh distributed;
     FlowSettings settings;
@@ -925,7 +925,7 @@ TEST(FlowSolver, ACellEmptiedToNearVacuumRefillsInAFewLuSgsIterations) {
 }
 
 TEST(FlowSolver, TheBlockJacobianOfACellNearVacuumIsFinite) {
-    // Rho E of a cell moving at Mach 3e5 is all kinetic (p / rho E = 4e-11): a difference
+    // Rho E of a cell moving at Mach 3e5 is all kinetic (p / rho E = 1.6e-11): a difference
     // of its momentum by 1e-7 of rho (|V| + c) turned the pressure negative and the block
     // NaN, and the NaN filled the block ILU (every Newton step then fell back to LU-SGS).
     // Differences in the primitive variables keep every state positive.
