@@ -3,7 +3,8 @@
 # Mesh: scripts/mesh.sh missile medium (the paper-size mesh, 399 462 cells). The settings
 # are the coarse case's but for the freeze at 2.0 orders. Converges (session 20, 2 ranks,
 # the mesh of fingerprint 6cead197c57609f1): 6.56 orders in 431 iterations (228 s beside
-# other jobs), CX 0.324559, CZ 0.602633, the live limiter's fixed point. Before session 20
+# other jobs; 1 rank: 428 iterations, 236 s, the same forces to 6 digits), CX 0.324559,
+# CZ 0.602633, the live limiter's fixed point. Before session 20
 # it stalled at 2.07 orders (CX 0.32834, CZ 0.60336): a base-corner cell emptied by the
 # start could only double its pressure per update (limit_correction now lets a cell rise
 # by 1e-3 of the free stream's), and the refreeze at converged states only (0.01) stalled
