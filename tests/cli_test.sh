@@ -734,6 +734,9 @@ check_output "saying what it needs" "$work/err.txt" "bad_eta.yaml:7: 'aeroelasti
 sed -i 's/^aeroelastic: .*/aeroelastic: {force_tolerance: 1.0e-4, force_stop_min_drop_orders: 3}/' "$work/bad_eta.yaml"
 check "a residual floor at the residual's own stop is refused" expect_exit 1 "$spinflex" run "$work/bad_eta.yaml"
 check_output "naming that stop" "$work/err.txt" "'aeroelastic.force_stop_min_drop_orders': must be at least 0 and below time.subiteration_drop_orders (3), where the residual alone ends the sub-iterations"
+sed -e 's/^aeroelastic: .*/aeroelastic: {}/' -e 's/^boundaries:/numerics: {bounded_cell_cfl_factor: 1.5}\nboundaries:/' "$work/bad_eta.yaml" > "$work/bad_cut.yaml"
+check "a CFL cut above 1 is refused" expect_exit 1 "$spinflex" run "$work/bad_cut.yaml"
+check_output "saying its range" "$work/err.txt" "bad_cut.yaml:3: 'numerics.bounded_cell_cfl_factor': must lie in (0, 1\] (1: no cut)"
 
 # The paper's start on the coarse missile, no spin: eta_1(0) = 1 (a large deflection of
 # mass-normalized modes: 0.118 m at the nose), 30 steps from the steady flow.

@@ -942,6 +942,43 @@ TEST(FlowSolver, TheBlockJacobianOfACellNearVacuumIsFinite) {
     EXPECT_GT(least_pressure(solver), 0.0);
 }
 
+TEST(FlowSolver, ABoundedNewtonCorrectionCutsThatCellsCflAndLeavesTheStepsAnswer) {
+    // One physical step in which the free stream refills a cell emptied to 1e-3 of it: the
+    // Newton corrections of that cell exceed the bound on its density and pressure change
+    // step after step. Cutting that cell's pseudo-time CFL number (bounded_cell_cfl_factor)
+    // changes the path, not the step's discrete equations: with and without the cut the
+    // step converges to the same U^(n+1). A refill needs many bounded steps, so the cut
+    // must not make the cell crawl: 16 Newton steps without the cut, 22 with it down to
+    // the least CFL number 30, 60 and not converged without that floor.
+    std::vector<std::vector<double>> answers;
+    std::vector<int> newton_steps;
+    for (double factor : {1.0, 0.3}) {
+        NearVacuumCell row = near_vacuum_cell();
+        row.settings.pseudo_time_solver = PseudoTimeSolver::newton_krylov;
+        row.settings.preconditioner = "block_ilu";
+        row.settings.preconditioner_per_physical_step = true;
+        row.settings.krylov_iterations = 20;
+        row.settings.krylov_tolerance = 1e-3;
+        row.settings.bounded_cell_cfl_factor = factor;
+        FlowSolver solver(world(), row.distributed, row.settings);
+        empty_the_cell(solver, row, 1e-3, 1e-3);
+        const double dt = 2.0 * (1.0 / 12) / (3.0 + 1.0) / std::sqrt(1.4); // physical CFL 2
+        solver.begin_physical_step(dt);
+        int steps = 0;
+        while (steps < 60 && solver.iterate(1000.0).relative > 1e-11)
+            ++steps;
+        solver.end_physical_step();
+        std::printf("[ info ] bounded_cell_cfl_factor %g: %d Newton steps, %lld with a cut\n",
+                    factor, steps, solver.bounded_cell_cfl_cuts());
+        EXPECT_LT(steps, 60) << "factor " << factor;
+        EXPECT_EQ(solver.bounded_cell_cfl_cuts() > 0, factor < 1.0) << "factor " << factor;
+        answers.push_back(gather_global(row.distributed, solver.state(), 5));
+        newton_steps.push_back(steps);
+    }
+    EXPECT_LE(newton_steps[1], 2 * newton_steps[0]);
+    EXPECT_LT(max_relative_difference(answers[1], answers[0]), 1e-9);
+}
+
 TEST(FlowSolver, ForcesOfAUniformPressure) {
     // A uniform excess pressure dp on the closed box: no net force or moment. First order,
     // so that the wall-face pressure is the cell's (second order would see the far-field

@@ -15,8 +15,10 @@
 # spinning steps 201-210 in 23.9 residual evaluations per step instead of 55.9 (4.8
 # instead of 9.9 s), Q within 5.7e-6 of steps converged 6 orders (5.5e-6 before), and
 # through the spinning run's stall phase (steps 231-250) 105 instead of 152 evaluations
-# per step (docs/performance.md, session 17). LU-SGS's 3 orders leave Q 0.4-1.1e-4 off
-# (measured from the step-100 state, docs/validation.md).
+# per step (docs/performance.md, session 17); since session 21 (a cell's CFL number cut
+# where its Newton correction is bounded, numerics.bounded_cell_cfl_factor's default) the
+# spinning steps 229-260 take 34.5 instead of 123 evaluations per step. LU-SGS's 3 orders
+# leave Q 0.4-1.1e-4 off (measured from the step-100 state, docs/validation.md).
 case: missile_aeroelastic_spin_medium
 mesh:
   file: mesh/missile_medium.msh

@@ -592,6 +592,11 @@ int UnsteadyRun::run() {
         log("[%8.2f s] block preconditioner: %lld builds, %lld of them before their step (kept "
             "factors that had gone stale)\n",
             elapsed(), solver_->block_jacobian_builds(), solver_->stale_preconditioner_builds());
+    if (solver_->bounded_cell_cfl_cuts() > 0)
+        log("[%8.2f s] %lld Newton steps bounded a cell's correction and cut that cell's "
+            "pseudo-time CFL number for the rest of its physical step (numerics."
+            "bounded_cell_cfl_factor)\n",
+            elapsed(), solver_->bounded_cell_cfl_cuts());
     if (solver_->krylov_fallbacks() > 0)
         log("[%8.2f s] note: %lld Newton-Krylov iterations gave a non-finite step and fell back to "
             "LU-SGS (lower the CFL number if this is frequent)\n",

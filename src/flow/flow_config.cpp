@@ -197,6 +197,8 @@ FlowCase read_flow_case(const ConfigSection& root) {
                              "krylov_iterations",
                              "krylov_tolerance",
                              "krylov_operator",
+                             "bounded_cell_cfl_factor",
+                             "bounded_cell_least_cfl",
                              "limiter_subiterations",
                              "preconditioner_sweeps",
                              "preconditioner",
@@ -287,6 +289,13 @@ FlowCase read_flow_case(const ConfigSection& root) {
         if (!(flow.krylov_tolerance > 0.0 && flow.krylov_tolerance < 1.0))
             numerics.fail("krylov_tolerance",
                           "must lie between 0 and 1 (a relative residual drop)");
+        flow.bounded_cell_cfl_factor =
+            numerics.number("bounded_cell_cfl_factor", flow.bounded_cell_cfl_factor);
+        if (!(flow.bounded_cell_cfl_factor > 0.0 && flow.bounded_cell_cfl_factor <= 1.0))
+            numerics.fail("bounded_cell_cfl_factor", "must lie in (0, 1] (1: no cut)");
+        flow.bounded_cell_least_cfl =
+            numerics.number("bounded_cell_least_cfl", flow.bounded_cell_least_cfl);
+        positive(numerics, "bounded_cell_least_cfl", flow.bounded_cell_least_cfl, "dimensionless");
         const std::string krylov_operator = numerics.text("krylov_operator", "matrix_free");
         if (krylov_operator != "matrix_free" && krylov_operator != "first_order")
             numerics.fail("krylov_operator", "unknown operator '" + krylov_operator +

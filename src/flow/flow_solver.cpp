@@ -369,8 +369,9 @@ void FlowSolver::compute_lusgs_diagonal(double cfl) {
     for (Index i = 0; i < owned; ++i) {
         const double sum = spectral_sum(i);
         // V / dtau = sum(lambda |S|) / CFL with the local pseudo-time step.
-        pseudo_time_term_[i] = sum / cfl;
-        diagonal_[i] = sum / cfl + 0.5 * omega * sum + unsteady_diagonal * mesh.cell_volume[i];
+        const double local = cell_cfl_factor_.empty() ? cfl : cfl * cell_cfl_factor_[i];
+        pseudo_time_term_[i] = sum / local;
+        diagonal_[i] = sum / local + 0.5 * omega * sum + unsteady_diagonal * mesh.cell_volume[i];
     }
 }
 
@@ -468,7 +469,7 @@ void FlowSolver::lusgs_solve(const double* u, const double* q, const std::vector
 // stalled at 3.4 orders, and it stalled the medium missile's frozen problem at 2.07
 // orders (6.2 orders with it). Near convergence the corrections are small and the limit
 // does nothing (the missile's least converged pressure is 1.8e-2 of the free stream's).
-void FlowSolver::limit_correction(const double* u, double* du) const {
+double FlowSolver::limit_correction(const double* u, double* du) const {
     const Primitive old = primitive(u, settings_.gas);
     const Primitive& freestream = settings_.freestream;
     constexpr double rise_of_freestream = 1e-3;
@@ -491,9 +492,10 @@ void FlowSolver::limit_correction(const double* u, double* du) const {
             q.pressure < rise_bound(old.pressure, freestream.pressure))
             break;
     }
-    if (factor == 1.0) return;
+    if (factor == 1.0) return factor;
     for (int k = 0; k < 5; ++k)
         du[k] = factor == 0.0 ? 0.0 : du[k] * factor; // (a NaN times 0 stays NaN)
+    return factor;
 }
 
 ResidualReport FlowSolver::explicit_step(double cfl) {
@@ -588,6 +590,11 @@ int FlowSolver::begin_physical_step(double dt, bool geometry_of_the_nodes) {
     if (physical_step_ <= 1 || physical_step_ % settings_.preconditioner_refresh_steps == 0)
         block_jacobian_current_ = false;
     block_jacobian_inherited_ = block_jacobian_current_;
+    if (cell_cfl_cut_in_step_) { // every cell back to the run's CFL number
+        cell_cfl_factor_.clear();
+        cell_cfl_cut_in_step_ = false;
+        ++cell_cfl_version_;
+    }
     newton_start_relative_ = -1.0;
     // The limiter of this step is set at its first sub-iteration (see FlowSettings).
     if (settings_.limiter_subiterations > 0) limiter_frozen_ = false;

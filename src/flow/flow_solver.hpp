@@ -105,6 +105,20 @@ struct FlowSettings {
     // than half an order. A checkpoint every multiple of N steps then restarts bit for bit.
     int preconditioner_refresh_steps = 1;
     double krylov_tolerance = 0.05; // and the linear residual drop that ends them
+    // Unsteady Newton-Krylov: a cell whose Newton correction the bound on its density and
+    // pressure change had to shorten (limit_correction) has its pseudo-time CFL number
+    // multiplied by this factor for the rest of the physical step (1: never), down to
+    // bounded_cell_least_cfl. Where the linear model overshoots - near-vacuum cells at the
+    // fins' trailing edges in the base plane of the medium missile - the shortened steps
+    // spoil the neighbours' corrections and the Newton iterations stalled at 2.7 orders
+    // with GMRES gaining nothing; a smaller local pseudo-time step keeps such a cell's
+    // update inside the bound while the other cells keep the CFL number (the block
+    // factors are rebuilt with the new diagonal). The least CFL number keeps a cell that
+    // needs many bounded steps - one refilled from near vacuum - from crawling: at 30 the
+    // medium missile's GMRES solves converged where at 1000 they stagnated, and such a
+    // refill takes 22 Newton steps instead of 16 (60 and more without a floor).
+    double bounded_cell_cfl_factor = 0.3;
+    double bounded_cell_least_cfl = 30.0;
     // The operator GMRES solves with: the second-order residual's Jacobian by finite
     // differences of the residual (a Newton step, "matrix_free"), or the preconditioner's
     // assembled first-order Jacobian with the pseudo-time and BDF diagonal ("first_order":
@@ -233,6 +247,8 @@ class FlowSolver {
     // Restarts: what a checkpoint needs beyond the state to continue a run bit for bit.
     long long iteration_count() const { return iterations_; }
     long long krylov_fallbacks() const { return krylov_fallbacks_; }
+    // Newton steps after which cells had their CFL number cut (bounded_cell_cfl_factor).
+    long long bounded_cell_cfl_cuts() const { return bounded_cell_cfl_cuts_; }
     long long block_jacobian_builds() const { return block_jacobian_builds_; }
     // Of these, the builds before their time: kept factors that had gone stale.
     long long stale_preconditioner_builds() const { return stale_preconditioner_builds_; }
@@ -296,7 +312,8 @@ class FlowSolver {
     ResidualReport measure();
     ResidualReport evaluate_residual(bool second_order);
     bool stop_requested(ResidualReport& report, double stop_below, const StopTest& stop_now) const;
-    void limit_correction(const double* state, double* correction) const;
+    // Returns the factor the correction was scaled by (1: unchanged).
+    double limit_correction(const double* state, double* correction) const;
 
     const Communicator& communicator_;
     DistributedMesh& distributed_;
@@ -330,7 +347,14 @@ class FlowSolver {
     std::vector<double> ilu_work_;          // the solve's vector, in that order
     bool block_jacobian_current_ = false;   // may serve this Newton step (see settings)
     bool block_jacobian_inherited_ = false; // built in an earlier physical step
-    double newton_start_relative_ = -1.0;   // this step's last Newton step's start residual
+    // Per owned cell, the factor of the pseudo-time CFL number in this physical step
+    // (settings' bounded_cell_cfl_factor; empty: 1 everywhere). The version counts the
+    // changes on every rank alike, so that the ranks agree on rebuilding the factors.
+    std::vector<double> cell_cfl_factor_;
+    bool cell_cfl_cut_in_step_ = false;
+    long long cell_cfl_version_ = 0, block_jacobian_cfl_version_ = 0;
+    long long bounded_cell_cfl_cuts_ = 0;
+    double newton_start_relative_ = -1.0; // this step's last Newton step's start residual
     bool limiter_frozen_ = false, second_order_ = false;
     long long iterations_ = 0;
     double reference_residual_ = -1.0, first_residual_ = -1.0;

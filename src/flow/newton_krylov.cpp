@@ -104,9 +104,11 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below,
     const bool stale = block_jacobian_inherited_ && newton_start_relative_ > 0.0 &&
                        report.relative > std::pow(10.0, -0.5) * newton_start_relative_;
     const bool reuse = settings_.preconditioner_per_physical_step && time_step_ > 0.0 &&
-                       block_jacobian_current_ && !stale;
+                       block_jacobian_current_ && !stale &&
+                       block_jacobian_cfl_version_ == cell_cfl_version_;
     if (block && !reuse) {
         build_block_jacobian();
+        block_jacobian_cfl_version_ = cell_cfl_version_;
         stale_preconditioner_builds_ += stale;
         block_jacobian_inherited_ = false;
     }
@@ -183,10 +185,24 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below,
         ++krylov_fallbacks_;
     }
     state_ = base_state;
+    const double least_factor = std::min(1.0, settings_.bounded_cell_least_cfl / cfl);
+    const bool cut_bounded_cells =
+        time_step_ > 0.0 && settings_.bounded_cell_cfl_factor < 1.0 && least_factor < 1.0;
+    bool cut = false;
     for (std::size_t i = 0; i < owned; ++i) {
-        limit_correction(&state_[5 * i], &correction[5 * i]);
+        if (limit_correction(&state_[5 * i], &correction[5 * i]) < 1.0 && cut_bounded_cells) {
+            if (cell_cfl_factor_.empty()) cell_cfl_factor_.assign(owned, 1.0);
+            cell_cfl_factor_[i] =
+                std::max(cell_cfl_factor_[i] * settings_.bounded_cell_cfl_factor, least_factor);
+            cut = true;
+        }
         for (int k = 0; k < 5; ++k)
             state_[5 * i + k] += correction[5 * i + k];
+    }
+    if (cut_bounded_cells && communicator_.any(cut)) {
+        cell_cfl_cut_in_step_ = true;
+        ++cell_cfl_version_;
+        ++bounded_cell_cfl_cuts_;
     }
     residual_ = base_residual;
     primitives_ = base_primitives;
