@@ -17,7 +17,8 @@
 # through the spinning run's stall phase (steps 231-250) 105 instead of 152 evaluations
 # per step (docs/performance.md, session 17); since session 21 (a cell's CFL number cut
 # where its Newton correction is bounded, numerics.bounded_cell_cfl_factor's default) the
-# spinning steps 229-260 take 34.5 instead of 123 evaluations per step. LU-SGS's 3 orders
+# spinning steps 229-260 take 34.5 instead of 123 evaluations per step (this no-spin run
+# still stalls from step 187: docs/performance.md, session 21). LU-SGS's 3 orders
 # leave Q 0.4-1.1e-4 off (measured from the step-100 state, docs/validation.md).
 case: missile_aeroelastic_nospin_medium
 mesh:
