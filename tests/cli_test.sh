@@ -119,6 +119,7 @@ check "wedge flow on 2 ranks" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_
 check_output "prints residuals and forces" "$work/out.txt" "iter .* res .* orders.* CX"
 check_output "and where the set-up's time went" "$work/out.txt" "read .*wedge.msh ([0-9]* cells, fingerprint [0-9a-f]*), partitioned: .* (read [0-9.]* s, METIS [0-9.]* s, split [0-9.]* s, send [0-9.]* s, local meshes [0-9.]* s)"
 check_output "says plainly that it did not converge" "$work/out.txt" "NOT converged after 120 iterations"
+check_output "and where its residual is largest" "$work/out.txt" "the largest density residual [0-9.e+-]* kg/(m^3 s) ([0-9.e+-]* times the RMS) is in cell [0-9]* at (.*) m: density [0-9.e+-]* kg/m^3, pressure [0-9.e+-]* Pa, Mach [0-9.e+-]*$"
 check_output "and reports its peak memory" "$work/out.txt" "peak memory [0-9]* MB on the largest rank ([0-9.]* KB per owned cell), [0-9.]* GB in all"
 check "no abort banner of mpirun" test "$(grep -c 'non-zero' "$work/out.txt" "$work/err.txt" | awk -F: '{s += $2} END {print s}')" -eq 0
 flow_case wedge_first 70
@@ -224,6 +225,7 @@ output: {directory: $work/unconverged, progress_every: 1, checkpoint_every: 2}
 YAML
 check "unconverged steps end the run" expect_exit 1 "${mpirun[@]}" -np 2 "$spinflex" run "$work/unconverged.yaml"
 check_output "saying so, with the orders of each step" "$work/err.txt" "the sub-iterations fell less than 1.00 orders in 5 consecutive steps (steps 1-5: 0\.[0-9]*, .*): stopped before the flow diverges"
+check_output "each progress line says where a step at the limit has its largest residual" "$work/out.txt" "^ *1 step(s) since the last line ended at time.max_subiterations; in step 3 the largest density residual .* is in cell [0-9]* at (.*) m: density"
 check "and writing no checkpoint within them" test ! -e "$work/unconverged/unconverged_checkpoint.h5"
 
 # Rank counts: the steady wedge converged 10 orders on 1, 3, 4 and 8 ranks (oversubscribed)

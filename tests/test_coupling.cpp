@@ -361,6 +361,30 @@ TEST(AeroelasticStep, AStopOnQWaitsForItsResidualFloor) {
     }
 }
 
+TEST(AeroelasticStep, AStepThatUsesAllItsSubiterationsSaysSo) {
+    // 12 orders are out of reach of 3 LU-SGS sub-iterations: every step ends at the limit
+    // (the run's log then names the cell of the largest residual).
+    CoupledRun run(case_of("at_limit", missile_case("{type: none}",
+                                                    "{modes: [1, 2], initial_displacement: "
+                                                    "[0.2, 0]}",
+                                                    1e-5,
+                                                    "{flux: ausm_plus, order: 1, "
+                                                    "pseudo_time_solver: lu_sgs}",
+                                                    3)));
+    run.step->start();
+    for (int n = 1; n <= 2; ++n) {
+        SCOPED_TRACE("step " + std::to_string(n));
+        const StepReport report = run.step->advance();
+        EXPECT_TRUE(report.at_subiteration_limit);
+        EXPECT_EQ(report.subiterations, 3);
+        EXPECT_LT(report.residual_drop_orders, 12.0);
+    }
+    const ResidualPeak peak = run.solver->largest_density_residual();
+    EXPECT_GE(peak.cell, 0);
+    EXPECT_GE(peak.density_residual, peak.density_rms); // a maximum is at least the RMS
+    EXPECT_GT(peak.density_rms, 0.0);
+}
+
 TEST(AeroelasticStep, TheStartPhaseStopsOnItsOwnResidualDropNotOnQ) {
     // As above, force_tolerance 0.5 would end every step at its first sub-iterations; in
     // time.start's steps the start's own drop (1 order here, the run's 12) ends them, and
@@ -379,6 +403,7 @@ TEST(AeroelasticStep, TheStartPhaseStopsOnItsOwnResidualDropNotOnQ) {
     for (int n = 1; n <= 3; ++n) {
         SCOPED_TRACE("step " + std::to_string(n));
         const StepReport report = run.step->advance();
+        EXPECT_FALSE(report.at_subiteration_limit); // (a drop or Q ended it)
         if (n <= 2) {
             EXPECT_FALSE(report.force_converged);
             EXPECT_GE(report.residual_drop_orders, 1.0);

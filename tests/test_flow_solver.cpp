@@ -979,6 +979,49 @@ TEST(FlowSolver, ABoundedNewtonCorrectionCutsThatCellsCflAndLeavesTheStepsAnswer
     EXPECT_LT(max_relative_difference(answers[1], answers[0]), 1e-9);
 }
 
+TEST(FlowSolver, TheLargestDensityResidualIsNamedByItsCellPlaceAndState) {
+    // A uniform subsonic stream through the 12 x 3 row of equal cells, the pressure of the
+    // middle row's cell near x = 0.5 raised by 20 %: that cell's mass flux changes on its
+    // four interior faces, each neighbour's on one, so the largest |R_rho| / V is the
+    // bumped cell's (as the brute-force maximum says), with the state of the bumped cell
+    // (the residual's, before the update). The same global cell on 1 and 2 ranks.
+    NearVacuumCell row = near_vacuum_cell();
+    const double gamma = row.settings.gas.gamma;
+    row.settings.freestream.velocity = {0.5 * std::sqrt(gamma), 0.0, 0.0}; // Mach 0.5
+    FlowSolver solver(world(), row.distributed, row.settings);
+    solver.set_uniform(row.settings.freestream);
+    const Mesh& mesh = row.distributed.mesh;
+    GlobalIndex bumped = -1;
+    Vec3 centroid{};
+    if (row.cell >= 0) {
+        Primitive q = row.settings.freestream;
+        q.pressure *= 1.2;
+        const FlowVector u = conservative(q, row.settings.gas);
+        std::copy(u.begin(), u.end(), &solver.state()[std::size_t(row.cell) * 5]);
+        bumped = mesh.cell_global_ids.empty() ? row.cell : mesh.cell_global_ids[row.cell];
+        centroid = mesh.cell_centroid[row.cell];
+    }
+    bumped = GlobalIndex(world().max(double(bumped)));
+    solver.iterate(5.0); // evaluates the bumped state's residual, then updates
+    double largest = 0.0;
+    for (Index i = 0; i < mesh.owned_cell_count; ++i)
+        largest = std::max(largest,
+                           std::abs(solver.residual()[std::size_t(i) * 5]) / mesh.cell_volume[i]);
+    largest = world().max(largest);
+    const ResidualPeak peak = solver.largest_density_residual();
+    EXPECT_EQ(peak.cell, bumped);
+    EXPECT_EQ(peak.density_residual, largest);
+    EXPECT_GT(peak.density_residual, 0.0);
+    EXPECT_NEAR(peak.location.x, 0.5 - 1.0 / 24, 1e-12);
+    EXPECT_NEAR(peak.location.y, 0.125, 1e-12);
+    if (row.cell >= 0) {
+        EXPECT_EQ(norm(peak.location - centroid), 0.0);
+    }
+    EXPECT_DOUBLE_EQ(peak.density, 1.0);
+    EXPECT_DOUBLE_EQ(peak.pressure, 1.2);
+    EXPECT_NEAR(peak.mach, 0.5 / std::sqrt(1.2), 1e-12);
+}
+
 TEST(FlowSolver, ForcesOfAUniformPressure) {
     // A uniform excess pressure dp on the closed box: no net force or moment. First order,
     // so that the wall-face pressure is the cell's (second order would see the far-field

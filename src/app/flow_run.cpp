@@ -298,6 +298,7 @@ int FlowRun::run_steady() {
         log("[%8.2f s] note: time.max_iterations %lld came %s (the result is written; raise "
             "max_iterations and continue with --restart %s)\n",
             elapsed(), last_iteration, reached, checkpoint_path_.c_str());
+        log("[%8.2f s] %s\n", elapsed(), describe(solver_.largest_density_residual()).c_str());
     }
     if (iteration_checks_ > 0)
         log("[%8.2f s] the limiter was checked after %lld unconverged iterations of the frozen "

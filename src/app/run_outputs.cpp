@@ -144,4 +144,16 @@ void log_peak_memory(const RunLog& log, const Communicator& world, const Mesh& m
         cells > 0 ? double(largest) / double(cells) / 1e3 : 0.0, all / 1e9);
 }
 
+std::string describe(const ResidualPeak& peak) {
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "the largest density residual %.3g kg/(m^3 s) (%.3g times the RMS) is in cell "
+                  "%lld at (%.4f, %.4f, %.4f) m: density %.4g kg/m^3, pressure %.4g Pa, Mach %.4g",
+                  peak.density_residual,
+                  peak.density_rms > 0 ? peak.density_residual / peak.density_rms : 0.0,
+                  (long long)peak.cell + 1, peak.location.x, peak.location.y, peak.location.z,
+                  peak.density, peak.pressure, peak.mach);
+    return text;
+}
+
 } // namespace spinflex::app

@@ -100,4 +100,9 @@ FileWriteReport write_fields(const Communicator& world, const DistributedMesh& m
 // the largest rank (2.33 KB per owned cell), 2.62 GB in all".
 void log_peak_memory(const RunLog& log, const Communicator& world, const Mesh& mesh);
 
+// "the largest density residual 3.2e+04 kg/(m^3 s) (40 times the RMS) is in cell 11748 at
+// (4.7480, -0.0330, -0.0540) m: density 0.003 kg/m^3, pressure 0.036 Pa, Mach 140" (cells
+// 1-based, as in the divergence message): where an unconverged run's residual sits.
+std::string describe(const ResidualPeak& peak);
+
 } // namespace spinflex::app

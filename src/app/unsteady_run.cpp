@@ -72,6 +72,11 @@ class UnsteadyRun {
     FileWriteReport last_checkpoint_;
     long long last_checkpoint_step_ = -1;
     std::vector<double> unconverged_; // orders of the current run of unconverged steps
+    // Steps at time.max_subiterations since the last progress line, and where the last
+    // one's residual was largest (printed under that line).
+    int steps_at_limit_ = 0;
+    long long last_step_at_limit_ = 0;
+    std::string last_limit_peak_;
     const RunLog log;
     std::optional<CoupledCase> coupled_;
     MovingParts parts_;
@@ -425,6 +430,11 @@ void UnsteadyRun::log_progress(const StepReport& report) {
         elapsed(), report.step, report.time_s, report.subiterations, report.residual_evaluations,
         report.residual_drop_orders, modal, c.cx, c.cz, c.cmy, per_step,
         per_step * double(steps - report.step));
+    if (steps_at_limit_ > 0)
+        log("           %d step(s) since the last line ended at time.max_subiterations; in step "
+            "%lld %s\n",
+            steps_at_limit_, last_step_at_limit_, last_limit_peak_.c_str());
+    steps_at_limit_ = 0;
 }
 
 FileWriteReport UnsteadyRun::write_step_checkpoint(const std::vector<double>& current,
@@ -548,6 +558,12 @@ int UnsteadyRun::run() {
             name(case_.flow.pseudo_time_solver).c_str(), time.cfl);
 
     observers_.push_back([this](const StepReport& r) { record(r); });
+    observers_.push_back([this](const StepReport& r) {
+        if (!r.at_subiteration_limit) return;
+        ++steps_at_limit_;
+        last_step_at_limit_ = r.step;
+        last_limit_peak_ = describe(solver_->largest_density_residual());
+    });
     observers_.push_back([this](const StepReport& r) { log_progress(r); });
     observers_.push_back([this](const StepReport& r) { check_convergence(r); });
     observers_.push_back([this, &time](const StepReport& r) {

@@ -171,6 +171,9 @@ StepReport AeroelasticStep::advance() {
     report.subiterations = std::min(sub, max_subiterations);
     report.residual_drop_orders = -std::log10(residual.relative);
     report.force_converged = stopped_on_forces;
+    // (the last sub-iteration measures with no drop target: converged says nothing there)
+    report.at_subiteration_limit =
+        sub >= max_subiterations && !stopped_on_forces && !(residual.relative < target);
     report.seconds_flow = seconds_since(start) - (report.seconds_coupling - coupling_before);
     ++step_;
 

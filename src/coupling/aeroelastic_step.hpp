@@ -37,6 +37,7 @@ struct StepReport {
     bool force_converged = false; // the sub-iterations stopped on it
     MotionReport motion;
     double seconds_motion = 0.0, seconds_flow = 0.0, seconds_coupling = 0.0;
+    bool at_subiteration_limit = false; // ended on max_subiterations, no stop criterion met
 };
 
 // A step given up part-way (interrupt said so): the flow's previous time levels

@@ -163,6 +163,18 @@ class FlowDivergence : public Error {
     Vec3 location_;
 };
 
+// Where the residual is largest (see FlowSolver::largest_density_residual): the cell of
+// largest |R_rho| / V and its state, for a log line that says where a stall sits.
+struct ResidualPeak {
+    double density_residual = 0.0; // |R_rho| / V, kg/(m^3 s)
+    double density_rms = 0.0;      // the RMS of |R_rho| / V over all cells, kg/(m^3 s)
+    GlobalIndex cell = -1;         // global cell index, 0-based
+    Vec3 location;                 // its centroid, m, in the frame of the mesh nodes (inertial)
+    double density = 0.0;          // kg/m^3
+    double pressure = 0.0;         // Pa
+    double mach = 0.0;             // |V| / c, the flow's velocity (not relative to the mesh)
+};
+
 struct ForceReport {
     Vec3 force_N, moment_Nm; // pressure (p - p_inf) force on the body and its moment
 };
@@ -243,6 +255,12 @@ class FlowSolver {
     // Checks density, pressure (positive, finite) and the Mach number (below max_mach) of
     // the owned cells; throws FlowDivergence naming the first bad cell (collective).
     void check_state() const;
+    // The cell of largest |R_rho| / V in the last evaluated residual (the one the last
+    // iteration reported) and the state it was evaluated on. Ties go to the lowest global
+    // index, so that every partition names the same cell. Collective.
+    ResidualPeak largest_density_residual() const;
+    // The last evaluated residual, 5 per owned cell (kg/s, N, W: not per volume).
+    const std::vector<double>& residual() const { return residual_; }
 
     // Restarts: what a checkpoint needs beyond the state to continue a run bit for bit.
     long long iteration_count() const { return iterations_; }
