@@ -18,7 +18,7 @@
 # per step (docs/performance.md, session 17); since session 21 (a cell's CFL number cut
 # where its Newton correction is bounded, numerics.bounded_cell_cfl_factor's default) the
 # spinning steps 229-260 take 34.5 instead of 123 evaluations per step (this no-spin run
-# still stalls from step 187: a near-vacuum cell behind the base whose step has no
+# still stalls from step 187: a near-vacuum cell behind the base whose step seems to have no
 # positive-pressure solution, docs/performance.md, session 22). LU-SGS's 3 orders
 # leave Q 0.4-1.1e-4 off (measured from the step-100 state, docs/validation.md).
 case: missile_aeroelastic_nospin_medium
