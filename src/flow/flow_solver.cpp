@@ -100,9 +100,6 @@ void FlowSolver::compute_primitives() {
 }
 
 namespace {
-Primitive to_primitive(const double* p) {
-    return {p[0], {p[1], p[2], p[3]}, p[4]};
-}
 void store(const Primitive& q, double* p) {
     p[0] = q.density, p[1] = q.velocity.x, p[2] = q.velocity.y, p[3] = q.velocity.z,
     p[4] = q.pressure;
@@ -236,16 +233,19 @@ void FlowSolver::compute_spectral_radii() {
     }
 }
 
-ResidualReport FlowSolver::measure() {
+double FlowSolver::density_residual_rms() const {
     const Mesh& mesh = distributed_.mesh;
     double sum = 0.0;
     for (Index i = 0; i < mesh.owned_cell_count; ++i) {
         const double r = residual_[std::size_t(i) * 5] / mesh.cell_volume[i];
         sum += r * r;
     }
-    sum = communicator_.sum(sum);
+    return std::sqrt(communicator_.sum(sum) / double(distributed_.global_cell_count));
+}
+
+ResidualReport FlowSolver::measure() {
     ResidualReport report;
-    report.density_rms = std::sqrt(sum / double(distributed_.global_cell_count));
+    report.density_rms = density_residual_rms();
     if (reference_residual_ <= 0.0)
         reference_residual_ = report.density_rms > 0 ? report.density_rms : 1.0;
     if (first_residual_ <= 0.0) first_residual_ = reference_residual_;

@@ -327,6 +327,9 @@ class FlowSolver {
     int start_from_extrapolation();
     BoundaryKind boundary_of(Index marker) const;
     double grid_speed(Index face) const;
+    // RMS over all cells of (residual of rho) / volume of the last evaluated residual,
+    // kg/(m^3 s) (collective).
+    double density_residual_rms() const;
     ResidualReport measure();
     ResidualReport evaluate_residual(bool second_order);
     bool stop_requested(ResidualReport& report, double stop_below, const StopTest& stop_now) const;

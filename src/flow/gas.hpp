@@ -47,5 +47,9 @@ inline Primitive primitive(const double* u, const GasModel& gas) {
 inline Primitive primitive(const FlowVector& u, const GasModel& gas) {
     return primitive(u.data(), gas);
 }
+// A primitive state stored as five numbers (rho, u, v, w, p), as the solver keeps them.
+inline Primitive to_primitive(const double* p) {
+    return {p[0], {p[1], p[2], p[3]}, p[4]};
+}
 
 } // namespace spinflex

@@ -12,24 +12,21 @@ ResidualPeak FlowSolver::largest_density_residual() const {
         return mesh.cell_global_ids.empty() ? GlobalIndex(i) : mesh.cell_global_ids[i];
     };
     Index largest = -1;
-    double value = -1.0, squares = 0.0;
+    double value = -1.0;
     for (Index i = 0; i < mesh.owned_cell_count; ++i) {
         const double r = std::abs(residual_[std::size_t(i) * 5]) / mesh.cell_volume[i];
-        squares += r * r;
         if (r > value || (r == value && global(i) < global(largest))) value = r, largest = i;
     }
     std::vector<double> mine;
     if (largest >= 0) {
-        const double* q = &primitives_[std::size_t(largest) * 5]; // rho, u, v, w, p
-        const double speed = std::sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-        const double sound = std::sqrt(settings_.gas.gamma * q[4] / q[0]);
+        const Primitive q = to_primitive(&primitives_[std::size_t(largest) * 5]);
+        const double mach = norm(q.velocity) / sound_speed(q, settings_.gas);
         const Vec3& x = mesh.cell_centroid[largest];
-        mine = {value, double(global(largest)), x.x, x.y, x.z, q[0], q[4], speed / sound};
+        mine = {value, double(global(largest)), x.x, x.y, x.z, q.density, q.pressure, mach};
     }
     const std::vector<double> all = communicator_.all_gather(mine);
     ResidualPeak peak;
-    const double rms =
-        std::sqrt(communicator_.sum(squares) / double(distributed_.global_cell_count));
+    const double rms = density_residual_rms();
     for (std::size_t k = 0; k + 8 <= all.size(); k += 8) {
         const bool larger = all[k] > peak.density_residual ||
                             (all[k] == peak.density_residual && all[k + 1] < double(peak.cell));
