@@ -1,35 +1,44 @@
 #!/usr/bin/env bash
 # Steady time to solution, side by side in one invocation: the coarse missile
 # (cases/missile/steady_coarse.yaml: AUSM+ second order, 200 first-order iterations, the
-# limiter frozen 2.5 orders below the first second-order residual, then refrozen halfway
+# limiter frozen 1.5 orders below the first second-order residual, then refrozen halfway
 # after every iteration until a converged state's limiter moves no factor by 0.005, 6
-# orders) with the case file's LU-SGS then Newton-Krylov (block ILU, 10 GMRES iterations,
-# adaptive CFL from 10 up to 1000 once the limiter is frozen); the same refrozen only at
-# converged states (to 0.01: the case file of sessions 7-15, `converged_state_refreeze`);
-# and LU-SGS alone (CFL 10, the case file's refreeze), on 2 ranks, alternated REPEATS
-# times. Prints per run the wall time of the iterations (the log's time at convergence
-# less its time at iteration 0), the iterations, CX and CZ, then the best time of each and
-# their ratios to the case file's.
+# orders) with the case file's LU-SGS then an implicit solve per iteration on the
+# first-order Jacobian (block ILU kept up to 10 iterations, GMRES 10, adaptive CFL from 10
+# up to 100); the case file of sessions 16-22 (frozen at 2.5 orders, then matrix-free
+# Newton-Krylov up to CFL 1000: `matrix_free_newton`); and LU-SGS alone (CFL 10, frozen at
+# 2.5 orders and refrozen the same way: the iterations that took SU2's time in issue 12's
+# table), on 2 ranks, alternated REPEATS times. Prints per run the wall time of the
+# iterations (the log's time at convergence less its time at iteration 0), the
+# iterations, CX and CZ, then the best time of each and their ratios.
 #   usage: scripts/bench-steady.sh [REPEATS (default 2)]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
+if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
 repeats=${1:-2}
 . "$here/scripts/bench-common.sh" bench-steady
-variants="lu_sgs converged_state_refreeze lu_sgs_then_newton_krylov"
+variants="lu_sgs matrix_free_newton lu_sgs_then_newton_krylov"
 for variant in $variants; do
   sed -e "s|file: mesh/missile_coarse.msh|file: $mesh|" -e "s|^case: .*|case: $variant|" \
       -e "s|directory: .*|directory: $work/$variant|" -e "s|checkpoint_every: 500|checkpoint_every: 0|" \
       "$cases/steady_coarse.yaml" > "$work/$variant.yaml"
 done
-grep -q "pseudo_time_solver: lu_sgs_then_newton_krylov" "$work/lu_sgs.yaml" ||
-  { echo "bench-steady.sh: $cases/steady_coarse.yaml no longer uses lu_sgs_then_newton_krylov" >&2; exit 1; }
+expect() { # file, pattern: the case file still has what the variants change
+  grep -q "$2" "$1" || { echo "bench-steady.sh: $cases/steady_coarse.yaml no longer has '$2'" >&2; exit 1; }
+}
+for pattern in "^  pseudo_time_solver: lu_sgs_then_newton_krylov" "^  freeze_limiter_after_orders: 1.5" \
+    "^  krylov_operator: first_order" "^  preconditioner_refresh_iterations: " "^  cfl_max: 100 " "^  cfl_stall_iterations: "; do
+  expect "$work/lu_sgs.yaml" "$pattern"
+done
+# The earlier numerics: frozen at 2.5 orders, without the first-order operator, the kept
+# factors and the stall cut; matrix-free Newton up to CFL 1000 (LU-SGS alone: no CFL control).
+for variant in lu_sgs matrix_free_newton; do
+  sed -i -e "s|^  freeze_limiter_after_orders: 1.5|  freeze_limiter_after_orders: 2.5|" \
+         -e "/^  krylov_operator: first_order/d" -e "/^  preconditioner_refresh_iterations: /d" \
+         -e "/^  cfl_stall_iterations: /d" -e "s|^  cfl_max: 100 .*|  cfl_max: 1000|" "$work/$variant.yaml"
+done
 sed -i -e "s|pseudo_time_solver: lu_sgs_then_newton_krylov|pseudo_time_solver: lu_sgs|" \
-       -e "/cfl_adaptation: residual/d" -e "/cfl_max: 1000/d" "$work/lu_sgs.yaml"
-grep -q "^  limiter_refreeze_every_iteration: true" "$work/converged_state_refreeze.yaml" ||
-  { echo "bench-steady.sh: $cases/steady_coarse.yaml no longer refreezes every iteration" >&2; exit 1; }
-sed -i -e "/^  limiter_refreeze_every_iteration:/d" \
-       -e "s|^  limiter_refreeze_tolerance: .*|  limiter_refreeze_tolerance: 0.01|" "$work/converged_state_refreeze.yaml"
+       -e "/cfl_adaptation: residual/d" -e "/^  cfl_max: /d" "$work/lu_sgs.yaml"
 measure() { # variant -> "seconds iterations CX CZ"
   "${mpirun[@]}" "$build/spinflex" run "$work/$1.yaml" > "$work/$1.log"
   local start end line
@@ -47,6 +56,6 @@ for repeat in $(seq "$repeats"); do
   done
 done
 best() { sort -g "$work/times_$1.txt" | head -1; }
-plain=$(best lu_sgs); converged=$(best converged_state_refreeze); hybrid=$(best lu_sgs_then_newton_krylov)
-printf 'best: LU-SGS %.2f s, refrozen at converged states %.2f s, the case file %.2f s; the case file / LU-SGS %.3f, / refrozen at converged states %.3f\n' \
-  "$plain" "$converged" "$hybrid" "$(awk "BEGIN {print $hybrid / $plain}")" "$(awk "BEGIN {print $hybrid / $converged}")"
+plain=$(best lu_sgs); previous=$(best matrix_free_newton); hybrid=$(best lu_sgs_then_newton_krylov)
+printf 'best: LU-SGS %.2f s, matrix-free Newton (sessions 16-22) %.2f s, the case file %.2f s; the case file / LU-SGS %.3f, / matrix-free Newton %.3f\n' \
+  "$plain" "$previous" "$hybrid" "$(awk "BEGIN {print $hybrid / $plain}")" "$(awk "BEGIN {print $hybrid / $previous}")"

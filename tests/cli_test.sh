@@ -150,6 +150,35 @@ check "the same to iteration 66 (Newton since about 61)" "${mpirun[@]}" -np 2 "$
 hybrid_case wedge_hybrid_second 300 "$work/flow/wedge_hybrid_first_checkpoint.h5"
 check "and restarted there" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_hybrid_second.yaml"
 check "the adaptive-CFL restart continues bit for bit" h5diff "$work/flow/wedge_hybrid_checkpoint.h5" "$work/flow/wedge_hybrid_second_checkpoint.h5" /fields/state /fields/state
+# The Newton phase by the first-order operator (a defect correction) with its block ILU
+# kept up to 5 Newton iterations while the CFL stays and the residual falls, the CFL cut
+# after 3 level iterations in a row: 12 orders with fewer builds than Newton iterations; a
+# restart at iteration 75 (CFL 1000 since about 67, factors kept) continues bit for bit,
+# the checkpoint keeping the state the factors were built at.
+kept_case() { # name iterations [restart file]
+  hybrid_case "$1" "$2" "${3:-}"
+  sed -i -e 's/preconditioner: block_ilu, /preconditioner: block_ilu, krylov_operator: first_order, preconditioner_refresh_iterations: 5, /' \
+    -e 's/cfl_max: 10000}/cfl_max: 1000, cfl_stall_iterations: 3}/' "$work/$1.yaml"
+}
+kept_case wedge_kept 300
+check "wedge, Newton on the first-order operator, its factors kept" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_kept.yaml" --require-convergence
+check_output "converges 12 orders" "$work/out.txt" "converged after [0-9]* iterations: residual fell 1[2-9]"
+kept_builds=$(sed -n 's/.*preconditioner was built \([0-9]*\) times for \([0-9]*\) Newton iterations.*/\1 \2/p' "$work/out.txt")
+check "with fewer builds than Newton iterations (11 for 31 when written)" test "${kept_builds% *}" -lt "$(( ${kept_builds#* } / 2 ))"
+kept_case wedge_kept_first 75
+check "the same to iteration 75" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_kept_first.yaml"
+check "its checkpoint keeps the factors' state" h5ls "$work/flow/wedge_kept_first_checkpoint.h5/fields/preconditioner_state"
+kept_case wedge_kept_second 300 "$work/flow/wedge_kept_first_checkpoint.h5"
+check "and restarted there" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_kept_second.yaml" --require-convergence
+check "the restart with kept factors continues bit for bit" h5diff "$work/flow/wedge_kept_checkpoint.h5" "$work/flow/wedge_kept_second_checkpoint.h5" /fields/state /fields/state
+kept_case bad_kept 10
+sed -i -e 's/preconditioner: block_ilu, krylov_operator: first_order, /preconditioner: scalar, /' "$work/bad_kept.yaml"
+check "kept factors without a block preconditioner are refused" expect_exit 1 "$spinflex" run "$work/bad_kept.yaml"
+check_output "saying what they need" "$work/err.txt" "bad_kept.yaml:[0-9]*: 'numerics.preconditioner_refresh_iterations': keeps a block Jacobian: it needs preconditioner block_sgs or block_ilu"
+kept_case bad_kept_faces 10
+sed -i -e 's/preconditioner: block_ilu, /preconditioner: block_ilu, preconditioner_states: faces, /' "$work/bad_kept_faces.yaml"
+check "kept factors at face states are refused" expect_exit 1 "$spinflex" run "$work/bad_kept_faces.yaml"
+check_output "saying why" "$work/err.txt" "'numerics.preconditioner_refresh_iterations': keeps factors that a restart builds again from their cell states: it needs preconditioner_states: cells"
 refreeze_case() { # name iterations: the hybrid wedge with the limiter refrozen to 1e-3
   hybrid_case "$1" "$2"
   sed -i -e 's/freeze_limiter_after_orders: 2, /freeze_limiter_after_orders: 2, limiter_refreeze_tolerance: 1.0e-3, /' "$work/$1.yaml"
@@ -803,7 +832,8 @@ check_output "prints frequencies, damping ratios and the fit" "$work/out.txt" "f
 # ranks: CN and CX to 1e-5 (issue 13). Frozen once at 2.5 orders, where the limiter
 # chatters, the partitions froze different factors (1.7e-5 in CX; the former rule, counted
 # from the first-order residual, gave 9e-4); refrozen at the converged states until no
-# factor moves by 0.01, both solve the live limiter's problem (measured 1e-6 or better).
+# factor moves by 0.01, both solve the live limiter's problem (measured 1e-6 or better;
+# the case file of session 23, refrozen after every iteration to 0.005: CX 1.1e-6, CN 2.7e-7).
 for n in 1 2; do
   sed -e "s|file: mesh/missile_coarse.msh|file: $meshes/missile_coarse.msh|" \
       -e "s|directory: ../../results/missile_steady_coarse|directory: $work/steady_$n|" \

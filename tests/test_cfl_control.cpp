@@ -74,16 +74,50 @@ TEST(CflControl, TheSwitchToSecondOrderIsNotARise) {
     EXPECT_DOUBLE_EQ(cfl.current(14, true), 5.0);
 }
 
+TEST(CflControl, AResidualThatCreepsUpForStallIterationsInARowCutsTheCfl) {
+    CflSettings s = adaptive_settings();
+    s.stall_iterations = 3;
+    CflControl cfl(s);
+    cfl.observe(10, 1.0, true, true);
+    cfl.observe(11, 0.5, true, true);
+    ASSERT_DOUBLE_EQ(cfl.current(12, true), 20.0);
+    cfl.observe(12, 0.505, true, true); // level (within x1.1): kept, counted
+    cfl.observe(13, 0.51, true, true);
+    EXPECT_DOUBLE_EQ(cfl.current(14, true), 20.0);
+    EXPECT_EQ(cfl.level_iterations(), 2);
+    cfl.observe(14, 0.515, true, true); // the third in a row: cut
+    EXPECT_DOUBLE_EQ(cfl.current(15, true), 5.0);
+    EXPECT_EQ(cfl.level_iterations(), 0);
+    cfl.observe(15, 0.52, true, true); // counting again from there
+    cfl.observe(16, 0.4, true, true);  // a fall resets the count
+    EXPECT_DOUBLE_EQ(cfl.current(17, true), 10.0);
+    EXPECT_EQ(cfl.level_iterations(), 0);
+    cfl.observe(17, 0.41, true, true);
+    cfl.observe(18, 0.42, true, true);
+    EXPECT_DOUBLE_EQ(cfl.current(19, true), 10.0);
+    // Without stall_iterations the same creep never cuts.
+    CflControl plain(adaptive_settings());
+    plain.observe(10, 1.0, true, true);
+    plain.observe(11, 0.5, true, true);
+    for (long long k = 12; k < 40; ++k)
+        plain.observe(k, 0.5 * (1.0 + 0.005 * double(k - 11)), true, true);
+    EXPECT_DOUBLE_EQ(plain.current(40, true), 20.0);
+}
+
 TEST(CflControl, ARestoredControlContinuesAsTheOriginal) {
-    CflControl original(adaptive_settings());
-    const double residuals[] = {1.0, 0.5, 0.4, 0.6, 0.3, 0.2, 0.25, 0.1};
+    CflSettings s = adaptive_settings();
+    s.stall_iterations = 3;
+    CflControl original(s);
+    // Restored after two level iterations: the third, after the restart, cuts.
+    const double residuals[] = {1.0, 0.5, 0.4, 0.41, 0.42, 0.43, 0.3, 0.2, 0.25, 0.1};
     long long k = 10;
-    for (int i = 0; i < 4; ++i)
+    for (int i = 0; i < 5; ++i)
         original.observe(k++, residuals[i], true, true);
-    CflControl restored(adaptive_settings());
+    ASSERT_EQ(original.level_iterations(), 2);
+    CflControl restored(s);
     restored.restore(original.adaptive_value(), original.last_residual(),
-                     original.last_second_order());
-    for (int i = 4; i < 8; ++i, ++k) {
+                     original.last_second_order(), original.level_iterations());
+    for (int i = 5; i < 10; ++i, ++k) {
         original.observe(k, residuals[i], true, true);
         restored.observe(k, residuals[i], true, true);
         EXPECT_DOUBLE_EQ(restored.current(k + 1, true), original.current(k + 1, true)) << k;

@@ -854,6 +854,131 @@ TEST(FlowSolver, LuSgsThenNewtonKrylovConvergesTheProblemLuSgsFreezesInFewerIter
 }
 
 namespace {
+// The wedge by LU-SGS until the limiter freezes 2 orders down, then Newton-Krylov on the
+// assembled first-order Jacobian (a defect correction) with its block ILU kept for up to
+// refresh_iterations Newton iterations, at a CFL number adapted up to 1000; stops after
+// max_iterations or 10 orders. Every run freezes the same factors in the same LU-SGS
+// iteration, so all solve the same discrete problem.
+struct KeptJacobianRun {
+    std::vector<double> state;
+    int iterations = 0;
+    long long builds = 0;
+    bool converged = false;
+};
+
+FlowSettings kept_jacobian_settings(int refresh_iterations) {
+    GasModel gas;
+    FlowSettings settings = wedge_settings(gas);
+    settings.freeze_limiter_after_orders = 2.0;
+    settings.pseudo_time_solver = PseudoTimeSolver::lu_sgs_then_newton_krylov;
+    settings.krylov_first_order_jacobian = true;
+    settings.krylov_iterations = 20;
+    settings.preconditioner = "block_ilu";
+    settings.preconditioner_refresh_iterations = refresh_iterations;
+    return settings;
+}
+
+CflSettings kept_jacobian_cfl() {
+    return {.start = 2.0,
+            .ramp_end = 20.0,
+            .ramp_iterations = 50,
+            .adaptive = true,
+            .maximum = 1e3,
+            .stall_iterations = 3};
+}
+
+KeptJacobianRun run_kept_jacobian(FlowSolver& solver, CflControl& cfl, int max_iterations) {
+    KeptJacobianRun result;
+    for (; result.iterations < max_iterations; ++result.iterations) {
+        const bool newton = solver.newton_krylov_now();
+        const ResidualReport report = solver.iterate(cfl.current(result.iterations, newton), 1e-10);
+        if ((result.converged = report.converged)) break;
+        cfl.observe(result.iterations, report.density_rms, report.second_order, newton);
+    }
+    result.state = solver.state();
+    result.builds = solver.block_jacobian_builds();
+    return result;
+}
+} // namespace
+
+TEST(FlowSolver, ASteadyJacobianKeptForSeveralNewtonIterationsChangesThePathOnly) {
+    // The residual is the current second-order one whatever the operator's age, so the
+    // converged states differ by the remaining residual (1e-10) times the conditioning, as
+    // the hybrid's against LU-SGS above; the kept factors must save builds.
+    DistributedMesh distributed = distribute_mesh(world(), test::mesh("wedge.msh"));
+    std::vector<KeptJacobianRun> runs;
+    for (const int refresh : {1, 5}) {
+        const FlowSettings settings = kept_jacobian_settings(refresh);
+        FlowSolver solver(world(), distributed, settings);
+        CflControl cfl(kept_jacobian_cfl());
+        runs.push_back(run_kept_jacobian(solver, cfl, 3000));
+        ASSERT_TRUE(runs.back().converged) << refresh;
+    }
+    const GasModel gas;
+    const double difference =
+        largest_scaled_difference(distributed, wedge_settings(gas), runs[0].state, runs[1].state);
+    if (world().is_root())
+        std::printf("[ info ] wedge to 10 orders by the first-order operator: Jacobian built at "
+                    "every Newton iteration %d iterations, %lld builds; kept up to 5 iterations "
+                    "%d iterations, %lld builds; states differ by %.2e\n",
+                    runs[0].iterations, runs[0].builds, runs[1].iterations, runs[1].builds,
+                    difference);
+    EXPECT_LT(difference, 1e-7);
+    EXPECT_LT(2 * runs[1].builds, runs[0].builds);
+}
+
+TEST(FlowSolver, AKeptSteadyJacobianRestoredFromItsRecordContinuesBitForBit) {
+    // What a checkpoint keeps (kept_preconditioner) builds the same factors in another
+    // solver: from the same state, limiter and references both take the same next
+    // iterations to the last bit. Without the record the new solver builds its factors at
+    // the current state, and the iterations differ.
+    DistributedMesh distributed = distribute_mesh(world(), test::mesh("wedge.msh"));
+    const FlowSettings settings = kept_jacobian_settings(10);
+    FlowSolver original(world(), distributed, settings);
+    const CflSettings cfl_settings = kept_jacobian_cfl();
+    CflControl cfl(cfl_settings);
+    // Into the Newton phase, to factors built at the largest CFL number: the next
+    // iterations at that number keep them while the residual falls.
+    int iteration = 0;
+    for (; iteration < 3000; ++iteration) {
+        const FlowSolver::KeptPreconditioner kept = original.kept_preconditioner();
+        if (!kept.state.empty() && kept.cfl == cfl_settings.maximum) break;
+        const bool newton = original.newton_krylov_now();
+        const ResidualReport report = original.iterate(cfl.current(iteration, newton), 1e-10);
+        ASSERT_FALSE(report.converged);
+        cfl.observe(iteration, report.density_rms, report.second_order, newton);
+    }
+    const FlowSolver::KeptPreconditioner kept = original.kept_preconditioner();
+    ASSERT_FALSE(kept.state.empty());
+    ASSERT_GT(kept.age, 0);
+    auto copy_of = [&](bool restore) {
+        auto solver = std::make_unique<FlowSolver>(world(), distributed, settings);
+        solver->state() = original.state();
+        solver->set_limiter(original.limiter_factors(), original.limiter_frozen());
+        solver->set_residual_reference(original.residual_reference());
+        solver->set_second_order_residual_reference(original.second_order_residual_reference());
+        solver->set_iteration_count(original.iteration_count());
+        if (restore) solver->restore_preconditioner(kept);
+        return solver;
+    };
+    auto restored = copy_of(true), rebuilt = copy_of(false);
+    const double cfl_number = cfl_settings.maximum;
+    const long long builds = original.block_jacobian_builds();
+    for (int k = 0; k < 3; ++k) {
+        original.iterate(cfl_number, 1e-14);
+        restored->iterate(cfl_number, 1e-14);
+        rebuilt->iterate(cfl_number, 1e-14);
+    }
+    if (world().is_root())
+        std::printf("[ info ] wedge, factors kept from iteration %d (%d Newton iterations old) "
+                    "at CFL %.0f: %lld builds in the next 3 iterations\n",
+                    iteration, kept.age, kept.cfl, original.block_jacobian_builds() - builds);
+    EXPECT_LT(original.block_jacobian_builds() - builds, 3); // the factors did serve
+    EXPECT_TRUE(original.state() == restored->state());
+    EXPECT_FALSE(original.state() == rebuilt->state());
+}
+
+namespace {
 // A supersonic free stream (Mach 3 along x, rho = p = 1) through a row of 12 x 3 cells
 // (one layer), one cell near x = 0.5 that empty_the_cell sets to fractions of the free
 // stream's density and pressure at the free stream's velocity: a blunt base's expansion

@@ -29,6 +29,10 @@ numerics:
   krylov_tolerance: 0.05
   krylov_operator: first_order    # 72 steps, 18-20 s on 2 ranks; matrix-free 54, 24.5 s
   preconditioner: block_ilu
+  # the factors kept up to 10 steps once the ramp has ended, while the residual falls:
+  # 73 iterations in 11.78 s instead of 74 in 14.03 s on 2 ranks, the forces the same to 5e-8
+  # (session 23, docs/performance.md)
+  preconditioner_refresh_iterations: 10
 boundaries:
   wall: slip_wall
   symmetry: symmetry

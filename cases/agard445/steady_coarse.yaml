@@ -31,6 +31,10 @@ numerics:
   krylov_tolerance: 0.05
   krylov_operator: first_order
   preconditioner: block_ilu
+  # the factors kept up to 10 steps once the ramp has ended, while the residual falls:
+  # 54 iterations in 9.85 s instead of 11.4 s on 2 ranks, the forces the same to 5e-8
+  # (session 23, docs/performance.md)
+  preconditioner_refresh_iterations: 10
 boundaries:
   wall: slip_wall
   symmetry: symmetry

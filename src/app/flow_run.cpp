@@ -23,12 +23,26 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// A steady checkpoint: the state, and the limiter (frozen or not) for an exact restart.
-std::vector<CellField> checkpoint_fields(FlowSolver& solver) {
+// A steady checkpoint: the state, and the limiter (frozen or not) and the state that the
+// kept block preconditioner was built at (preconditioner_refresh_iterations) for an exact
+// restart.
+std::vector<CellField> checkpoint_fields(FlowSolver& solver,
+                                         const FlowSolver::KeptPreconditioner& kept) {
     std::vector<CellField> fields{{"state", solver.state(), 5}};
     if (!solver.limiter_factors().empty())
         fields.push_back({"limiter", solver.limiter_factors(), 5});
+    if (!kept.state.empty()) fields.push_back({"preconditioner_state", kept.state, 5});
     return fields;
+}
+
+// The kept preconditioner's scalars, as the component "flow_preconditioner".
+ComponentStates preconditioner_component(const FlowSolver::KeptPreconditioner& kept) {
+    if (kept.state.empty()) return {};
+    ComponentState state;
+    state.put("cfl", {kept.cfl});
+    state.put("age", {double(kept.age)});
+    state.put("last_relative_residual", {kept.last_relative});
+    return {{"flow_preconditioner", state}};
 }
 
 // A steady flow run: the solver with its output paths, log, history, checkpoints and
@@ -65,7 +79,8 @@ class FlowRun {
                               freestream_record(case_),
                               cfl_.adaptive_value(),
                               cfl_.last_residual(),
-                              cfl_.last_second_order()};
+                              cfl_.last_second_order(),
+                              cfl_.level_iterations()};
     }
 
     void restart();
@@ -77,8 +92,10 @@ class FlowRun {
     void refreeze_after_iteration();
     int stop_early(const std::string& reason, long long completed);
     FileWriteReport write_checkpoint_now(long long step) {
-        return write_checkpoint(world_, mesh_, checkpoint_path_, checkpoint_fields(solver_),
-                                checkpoint_info(step, 0.0), paths_.provenance);
+        const FlowSolver::KeptPreconditioner kept = solver_.kept_preconditioner();
+        return write_checkpoint(world_, mesh_, checkpoint_path_, checkpoint_fields(solver_, kept),
+                                checkpoint_info(step, 0.0), paths_.provenance,
+                                preconditioner_component(kept));
     }
 
     const Communicator& world_;
@@ -88,6 +105,7 @@ class FlowRun {
     FlowSolver solver_;
     int refreezes_ = 0;
     long long iteration_checks_ = 0, iteration_refreezes_ = 0; // refreeze_after_iteration
+    long long newton_iterations_ = 0; // of this run (a restart counts its own)
     CflControl cfl_;
     double last_cfl_ = 0.0; // the CFL number of the last iteration
     const RunLog log;
@@ -100,8 +118,9 @@ class FlowRun {
 void FlowRun::restart() {
     const std::string& path = paths_.restart_file;
     CheckpointInfo info;
-    auto fields = read_checkpoint(world_, mesh_, path, {"state", "limiter?"}, info,
-                                  paths_.provenance.mesh_fingerprint);
+    auto fields =
+        read_checkpoint(world_, mesh_, path, {"state", "limiter?", "preconditioner_state?"}, info,
+                        paths_.provenance.mesh_fingerprint);
     if (info.time != 0.0)
         throw CollectiveError(path + ": a checkpoint of an unsteady run cannot start a steady one");
     std::vector<double>& state = solver_.state();
@@ -119,7 +138,23 @@ void FlowRun::restart() {
     first_iteration_ = info.step;
     if (info.residual_reference > 0.0) solver_.set_residual_reference(info.residual_reference);
     solver_.set_second_order_residual_reference(info.second_order_residual_reference);
-    cfl_.restore(info.cfl, info.cfl_last_residual, info.cfl_last_second_order);
+    cfl_.restore(info.cfl, info.cfl_last_residual, info.cfl_last_second_order,
+                 int(info.cfl_level_iterations));
+    if (fields.count("preconditioner_state") && case_.flow.preconditioner_refresh_iterations > 1) {
+        // The factors a straight run would use in its next iteration, built again.
+        const ComponentStates components = read_checkpoint_components(path);
+        const auto found = components.find("flow_preconditioner");
+        if (found == components.end())
+            throw CollectiveError(path + ": a preconditioner_state field without its "
+                                         "/components/flow_preconditioner (a damaged checkpoint)");
+        const ComponentState& kept_scalars = found->second;
+        FlowSolver::KeptPreconditioner kept;
+        kept.state = std::move(fields.at("preconditioner_state"));
+        kept.cfl = kept_scalars.scalar("flow_preconditioner", "cfl");
+        kept.age = int(kept_scalars.scalar("flow_preconditioner", "age"));
+        kept.last_relative = kept_scalars.scalar("flow_preconditioner", "last_relative_residual");
+        solver_.restore_preconditioner(kept);
+    }
     log("[%8.2f s] restarted from %s at iteration %lld\n", elapsed(), path.c_str(),
         first_iteration_);
 }
@@ -224,6 +259,7 @@ int FlowRun::run_steady() {
             const bool newton = solver_.newton_krylov_now();
             last_cfl_ = cfl_.current(iteration, newton);
             residual = solver_.iterate(last_cfl_, target);
+            newton_iterations_ += newton && !residual.converged;
             cfl_.observe(iteration, residual.density_rms, residual.second_order, newton);
             // A residual 4 orders above its start is a divergence even while density and
             // pressure stay positive (the bounded corrections only slow it down).
@@ -304,6 +340,11 @@ int FlowRun::run_steady() {
         log("[%8.2f s] the limiter was checked after %lld unconverged iterations of the frozen "
             "phase and refrozen after %lld of them (limiter_refreeze_every_iteration)\n",
             elapsed(), iteration_checks_, iteration_refreezes_);
+    if (case_.flow.preconditioner_refresh_iterations > 1)
+        log("[%8.2f s] the block preconditioner was built %lld times for %lld Newton iterations "
+            "(kept up to %d, preconditioner_refresh_iterations)\n",
+            elapsed(), solver_.block_jacobian_builds(), newton_iterations_,
+            case_.flow.preconditioner_refresh_iterations);
     report_fallbacks();
     return converged || !paths_.require_convergence ? 0 : 3; // 3: asked for and not reached
 }

@@ -30,15 +30,22 @@ void CflControl::observe(long long iteration, double residual, bool second_order
     // The residual reported is that of the state the iteration started from: it answers
     // for the previous update. A change of order (first to second) is not a rise.
     if (!comparable) return;
-    if (residual < last)
+    const bool level = !(residual < last) && !(residual > settings_.rise_tolerance * last);
+    level_iterations_ = level ? level_iterations_ + 1 : 0;
+    if (residual < last) {
         cfl_ *= settings_.growth;
-    else if (residual > settings_.rise_tolerance * last)
+    } else if (!level || (settings_.stall_iterations > 0 &&
+                          level_iterations_ >= settings_.stall_iterations)) {
         cfl_ *= settings_.cut;
+        level_iterations_ = 0;
+    }
     cfl_ = std::clamp(cfl_, settings_.minimum, settings_.maximum);
 }
 
-void CflControl::restore(double cfl, double last_residual, bool last_second_order) {
+void CflControl::restore(double cfl, double last_residual, bool last_second_order,
+                         int level_iterations) {
     adapting_ = cfl > 0.0;
+    level_iterations_ = level_iterations;
     if (adapting_) cfl_ = std::clamp(cfl, settings_.minimum, settings_.maximum);
     last_residual_ = last_residual;
     last_second_order_ = last_second_order;

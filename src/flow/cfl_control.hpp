@@ -5,7 +5,11 @@
 // continuation in the manner of switched evolution relaxation (Mulder & van Leer 1985).
 // The CFL number grows by a fixed factor after every iteration whose density residual
 // fell, is cut after one whose residual rose, and stays within [cfl_min, cfl_max]; with
-// an implicit solve per iteration the iterations then approach Newton's method as the
+// cfl_stall_iterations N it is also cut after N iterations in a row whose residual did not
+// fall but rose by less than the rise tolerance (a slow creep that one comparison calls
+// level: at CFL 100 on the coarse missile the defect correction's residual grew 0.8 % per
+// iteration from 5.8 orders for a thousand iterations, docs/performance.md session 23);
+// with an implicit solve per iteration the iterations then approach Newton's method as the
 // residual falls. LU-SGS iterations keep the ramp's CFL (one sweep pair is stable only
 // up to a few tens).
 #pragma once
@@ -24,6 +28,8 @@ struct CflSettings {
     // adaptive: a residual that rose by less than this factor counts as level (the CFL
     // is kept): round-off and a frozen limiter's last moves change it by a few per cent.
     double rise_tolerance = 1.1;
+    // adaptive: cut after this many iterations in a row counted level (0: never).
+    int stall_iterations = 0;
 };
 
 class CflControl {
@@ -35,12 +41,14 @@ class CflControl {
     // Told, after each iteration, the density residual (RMS, kg/(m^3 s)) of the state it
     // started from, which order it was of and whether the iteration was a Newton step.
     void observe(long long iteration, double residual, bool second_order, bool newton);
-    // For restarts: the adaptive CFL number (0: not adapting yet), the last residual seen
-    // and its order.
+    // For restarts: the adaptive CFL number (0: not adapting yet), the last residual seen,
+    // its order and the iterations counted level since the last change.
     double adaptive_value() const { return adapting_ ? cfl_ : 0.0; }
     double last_residual() const { return last_residual_; }
     bool last_second_order() const { return last_second_order_; }
-    void restore(double cfl, double last_residual, bool last_second_order);
+    int level_iterations() const { return level_iterations_; }
+    void restore(double cfl, double last_residual, bool last_second_order,
+                 int level_iterations = 0);
 
   private:
     double ramp(long long iteration) const;
@@ -51,6 +59,7 @@ class CflControl {
     double cfl_ = 0.0;
     double last_residual_ = 0.0;
     bool last_second_order_ = false;
+    int level_iterations_ = 0; // in a row, since the last growth or cut
 };
 
 } // namespace spinflex

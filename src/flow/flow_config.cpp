@@ -39,7 +39,7 @@ void read_steady_cfl(const ConfigSection& time, TimeSettings& t) {
     if (adaptation != "none" && adaptation != "residual")
         time.fail("cfl_adaptation", "must be none or residual");
     c.adaptive = adaptation == "residual";
-    for (const char* key : {"cfl_min", "cfl_max", "cfl_growth", "cfl_cut"})
+    for (const char* key : {"cfl_min", "cfl_max", "cfl_growth", "cfl_cut", "cfl_stall_iterations"})
         if (!c.adaptive && time.has(key))
             time.fail(key, "is a setting of cfl_adaptation: residual");
     c.minimum = time.number("cfl_min", std::min(c.minimum, t.cfl));
@@ -54,6 +54,7 @@ void read_steady_cfl(const ConfigSection& time, TimeSettings& t) {
     c.cut = time.number("cfl_cut", c.cut);
     if (!(c.cut > 0.0 && c.cut < 1.0))
         time.fail("cfl_cut", "must be in (0, 1) (the factor after a rising residual)");
+    c.stall_iterations = time.count("cfl_stall_iterations", c.stall_iterations, 0);
 }
 
 // An angle in degrees in the file, in radians here; |angle| < 90 deg.
@@ -204,6 +205,7 @@ FlowCase read_flow_case(const ConfigSection& root) {
                              "preconditioner",
                              "preconditioner_refresh",
                              "preconditioner_refresh_steps",
+                             "preconditioner_refresh_iterations",
                              "ilu_ordering",
                              "preconditioner_states",
                              "max_mach",
@@ -282,6 +284,11 @@ FlowCase read_flow_case(const ConfigSection& root) {
             numerics.fail("preconditioner_refresh_steps",
                           "keeps the preconditioner across physical steps: it needs "
                           "preconditioner_refresh: physical_step");
+        flow.preconditioner_refresh_iterations =
+            numerics.count("preconditioner_refresh_iterations", 1, 1, 1000000);
+        if (flow.preconditioner_refresh_iterations > 1 && flow.preconditioner == "scalar")
+            numerics.fail("preconditioner_refresh_iterations",
+                          "keeps a block Jacobian: it needs preconditioner block_sgs or block_ilu");
         flow.max_mach = numerics.number("max_mach", flow.max_mach);
         if (!(flow.max_mach > result.mach) && flow.max_mach != 0.0)
             numerics.fail("max_mach", "must be above the free-stream Mach number (or 0: no bound)");
@@ -318,6 +325,12 @@ FlowCase read_flow_case(const ConfigSection& root) {
             numerics.fail("preconditioner_states",
                           "faces sets the block preconditioner's flux Jacobians: it needs "
                           "preconditioner block_ilu or block_sgs");
+        // A restart builds kept factors again from the state they were built at; at face
+        // states they would also need that moment's limiter, which a checkpoint does not keep.
+        if (flow.preconditioner_face_states && flow.preconditioner_refresh_iterations > 1)
+            numerics.fail("preconditioner_refresh_iterations",
+                          "keeps factors that a restart builds again from their cell states: "
+                          "it needs preconditioner_states: cells");
         if (flow.krylov_first_order_jacobian && flow.preconditioner == "scalar")
             numerics.fail("krylov_operator",
                           "first_order uses the block preconditioner's Jacobian: it needs "
@@ -340,9 +353,10 @@ FlowCase read_flow_case(const ConfigSection& root) {
 
     const ConfigSection time = root.section("time");
     time.allow_only({"mode", "cfl", "cfl_start", "cfl_ramp_iterations", "cfl_adaptation", "cfl_min",
-                     "cfl_max", "cfl_growth", "cfl_cut", "max_iterations", "residual_drop_orders",
-                     "time_step", "steps", "max_subiterations", "subiteration_drop_orders",
-                     "max_unconverged_steps", "unconverged_below_orders", "start"});
+                     "cfl_max", "cfl_growth", "cfl_cut", "cfl_stall_iterations", "max_iterations",
+                     "residual_drop_orders", "time_step", "steps", "max_subiterations",
+                     "subiteration_drop_orders", "max_unconverged_steps",
+                     "unconverged_below_orders", "start"});
     TimeSettings& t = result.time;
     const std::string mode = time.text("mode");
     if (mode != "steady" && mode != "unsteady") time.fail("mode", "must be steady or unsteady");
@@ -355,6 +369,9 @@ FlowCase read_flow_case(const ConfigSection& root) {
     if (t.unsteady && flow.limiter_refreeze_tolerance > 0.0)
         time.fail("mode", "numerics.limiter_refreeze_tolerance is for steady runs (the "
                           "sub-iterations keep their step's limiter: limiter_subiterations)");
+    if (t.unsteady && flow.preconditioner_refresh_iterations > 1)
+        time.fail("mode", "numerics.preconditioner_refresh_iterations is for steady runs (the "
+                          "sub-iterations keep theirs with preconditioner_refresh: physical_step)");
     if (t.unsteady && flow.pseudo_time_solver == PseudoTimeSolver::lu_sgs_then_newton_krylov)
         time.fail("mode", "numerics.pseudo_time_solver lu_sgs_then_newton_krylov is for steady "
                           "runs (use lu_sgs or newton_krylov)");

@@ -10,12 +10,14 @@
 //                krylov_iterations, krylov_tolerance, krylov_operator: matrix_free | first_order,
 //                preconditioner: scalar | block_sgs | block_ilu, preconditioner_sweeps,
 //                preconditioner_refresh: newton_step | physical_step,
-//                preconditioner_refresh_steps, ilu_ordering: partition | streamwise,
+//                preconditioner_refresh_steps, preconditioner_refresh_iterations (steady),
+//                ilu_ordering: partition | streamwise,
 //                preconditioner_states: cells | faces,
 //                subiteration_start: previous_step | extrapolated, max_mach}
 //   boundaries: {MARKER: slip_wall | symmetry | farfield | supersonic_inflow | supersonic_outflow}
 //   time:       {mode: steady | unsteady, cfl, cfl_start, cfl_ramp_iterations,
 //                cfl_adaptation: none | residual, cfl_min, cfl_max, cfl_growth, cfl_cut,
+//                cfl_stall_iterations,
 //                max_iterations, residual_drop_orders,                      (steady)
 //                time_step, steps, max_subiterations, subiteration_drop_orders,
 //                max_unconverged_steps, unconverged_below_orders,           (unsteady)

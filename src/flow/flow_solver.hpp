@@ -104,6 +104,13 @@ struct FlowSettings {
     // diagonal), and sooner once a Newton step with factors of an earlier step gained less
     // than half an order. A checkpoint every multiple of N steps then restarts bit for bit.
     int preconditioner_refresh_steps = 1;
+    // Steady, block preconditioners: the Jacobian and its factors serve up to this many
+    // Newton iterations in a row while the CFL number stays and the residual falls; rebuilt
+    // at once after an iteration whose residual did not fall. With krylov_operator
+    // first_order that Jacobian is also GMRES's operator: the iteration is then a defect
+    // correction with a lagged first-order operator, whose fixed point is unchanged (the
+    // residual is the current second-order one). 1: built at every Newton iteration.
+    int preconditioner_refresh_iterations = 1;
     double krylov_tolerance = 0.05; // and the linear residual drop that ends them
     // Unsteady Newton-Krylov: a cell whose Newton correction the bound on its density and
     // pressure change had to shorten (limit_correction) has its pseudo-time CFL number
@@ -270,6 +277,21 @@ class FlowSolver {
     long long block_jacobian_builds() const { return block_jacobian_builds_; }
     // Of these, the builds before their time: kept factors that had gone stale.
     long long stale_preconditioner_builds() const { return stale_preconditioner_builds_; }
+    // Steady, preconditioner_refresh_iterations > 1: what a checkpoint keeps of the block
+    // preconditioner for a restart to continue bit for bit - the state it was built at
+    // (conservative, 5 per cell, owned cells first), its CFL number and the Newton
+    // iterations it has served, and the last Newton iteration's relative residual (the
+    // reuse test's); an empty state when no factors are kept.
+    struct KeptPreconditioner {
+        std::vector<double> state;
+        double cfl = 0.0;
+        int age = 0;
+        double last_relative = -1.0;
+    };
+    KeptPreconditioner kept_preconditioner() const;
+    // Builds the factors again from what a checkpoint kept (its state with the ghosts'
+    // values too); the solver's state is left as it was. Collective.
+    void restore_preconditioner(const KeptPreconditioner& kept);
     void set_iteration_count(long long count) { iterations_ = count; }
     bool limiter_frozen() const { return limiter_frozen_; }
     // 5 limiter factors per owned cell (empty before the first limited residual).
@@ -374,6 +396,9 @@ class FlowSolver {
     std::vector<double> cell_cfl_factor_;
     bool cell_cfl_cut_in_step_ = false;
     long long cell_cfl_version_ = 0, block_jacobian_cfl_version_ = 0;
+    int block_jacobian_age_ = 0;               // steady: Newton iterations the factors have served
+    double block_jacobian_cfl_ = 0.0;          // steady: the CFL number they were built at
+    std::vector<double> block_jacobian_state_; // steady, kept factors: the state of the build
     long long bounded_cell_cfl_cuts_ = 0;
     double newton_start_relative_ = -1.0; // this step's last Newton step's start residual
     bool limiter_frozen_ = false, second_order_ = false;

@@ -103,15 +103,30 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below,
     // 9-16 Newton steps where fresh ones took 6.
     const bool stale = block_jacobian_inherited_ && newton_start_relative_ > 0.0 &&
                        report.relative > std::pow(10.0, -0.5) * newton_start_relative_;
-    const bool reuse = settings_.preconditioner_per_physical_step && time_step_ > 0.0 &&
-                       block_jacobian_current_ && !stale &&
-                       block_jacobian_cfl_version_ == cell_cfl_version_;
-    if (block && !reuse) {
+    const bool unsteady_reuse = settings_.preconditioner_per_physical_step && time_step_ > 0.0 &&
+                                block_jacobian_current_ && !stale &&
+                                block_jacobian_cfl_version_ == cell_cfl_version_;
+    // Steady (preconditioner_refresh_iterations): the factors of an earlier iteration while
+    // they serve well - the CFL number unchanged and the residual fallen since the last
+    // Newton iteration. A lagged Jacobian costs nothing in accuracy, only in convergence,
+    // and its build and factors were half of a first-order-operator iteration on the
+    // coarse missile (docs/performance.md, session 23).
+    const bool steady_reuse = time_step_ == 0.0 && block_jacobian_current_ &&
+                              block_jacobian_age_ < settings_.preconditioner_refresh_iterations &&
+                              cfl == block_jacobian_cfl_ &&
+                              report.relative < newton_start_relative_ &&
+                              block_jacobian_cfl_version_ == cell_cfl_version_;
+    if (block && !(unsteady_reuse || steady_reuse)) {
         build_block_jacobian();
         block_jacobian_cfl_version_ = cell_cfl_version_;
+        block_jacobian_cfl_ = cfl;
+        block_jacobian_age_ = 0;
+        if (time_step_ == 0.0 && settings_.preconditioner_refresh_iterations > 1)
+            block_jacobian_state_ = state_; // for a checkpoint (kept_preconditioner)
         stale_preconditioner_builds_ += stale;
         block_jacobian_inherited_ = false;
     }
+    ++block_jacobian_age_;
     block_jacobian_current_ = block;
     newton_start_relative_ = report.relative;
     std::vector<double>& rhs = buffers.rhs;
@@ -210,6 +225,39 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below,
     report.residual_evaluations =
         1 + (settings_.krylov_first_order_jacobian ? 0 : linear.iterations);
     return report;
+}
+
+FlowSolver::KeptPreconditioner FlowSolver::kept_preconditioner() const {
+    KeptPreconditioner kept;
+    if (time_step_ != 0.0 || settings_.preconditioner_refresh_iterations <= 1 ||
+        !block_jacobian_current_ || block_jacobian_state_.empty())
+        return kept;
+    kept.state = block_jacobian_state_;
+    kept.cfl = block_jacobian_cfl_;
+    kept.age = block_jacobian_age_;
+    kept.last_relative = newton_start_relative_;
+    return kept;
+}
+
+// The build of newton_krylov_iterate from the same inputs: the state's primitives, boundary
+// ghosts and spectral radii, the pseudo-time term of the CFL number, then the Jacobian.
+void FlowSolver::restore_preconditioner(const KeptPreconditioner& kept) {
+    if (kept.state.empty() || settings_.preconditioner == "scalar") return;
+    std::vector<double> current = state_;
+    state_ = kept.state;
+    spatial_residual(second_order_now());
+    compute_spectral_radii();
+    compute_lusgs_diagonal(kept.cfl);
+    build_block_jacobian();
+    block_jacobian_state_ = kept.state;
+    block_jacobian_current_ = true;
+    block_jacobian_cfl_ = kept.cfl;
+    block_jacobian_cfl_version_ = cell_cfl_version_;
+    block_jacobian_age_ = kept.age;
+    newton_start_relative_ = kept.last_relative;
+    state_ = std::move(current);
+    spatial_residual(second_order_now()); // the state's own primitives and residual again
+    surface_current_ = false;
 }
 
 } // namespace spinflex

@@ -71,6 +71,7 @@ FileWriteReport write_checkpoint(const Communicator& communicator,
             file.write_attribute("/", "cfl_last_residual", info.cfl_last_residual);
             file.write_attribute("/", "cfl_last_second_order",
                                  (long long)info.cfl_last_second_order);
+            file.write_attribute("/", "cfl_level_iterations", info.cfl_level_iterations);
         }
         for (const auto& [component, state] : shared)
             for (const auto& [name, value] : state.values) {
@@ -121,10 +122,13 @@ read_checkpoint(const Communicator& communicator, const DistributedMesh& distrib
         info.freestream = file.read_double_attributes("/", "freestream");
     info.cfl = info.cfl_last_residual = 0.0;
     info.cfl_last_second_order = false;
+    info.cfl_level_iterations = 0;
     if (file.has_attribute("/", "cfl")) {
         info.cfl = file.read_double_attribute("/", "cfl");
         info.cfl_last_residual = file.read_double_attribute("/", "cfl_last_residual");
         info.cfl_last_second_order = file.read_integer_attribute("/", "cfl_last_second_order") != 0;
+        if (file.has_attribute("/", "cfl_level_iterations")) // written since session 23
+            info.cfl_level_iterations = file.read_integer_attribute("/", "cfl_level_iterations");
     }
     std::vector<std::int64_t> rows(mesh.cell_count());
     for (Index c = 0; c < mesh.cell_count(); ++c)

@@ -30,10 +30,12 @@ struct CheckpointInfo {
     // (a checkpoint written before spinflex recorded it).
     std::vector<double> freestream;
     // A steady run's CFL control: its adaptive CFL number (0: not adapting), the last
-    // residual it saw (kg/(m^3 s); 0: none recorded) and whether that was second order.
+    // residual it saw (kg/(m^3 s); 0: none recorded), whether that was second order and
+    // the iterations in a row it counted level (cfl_stall_iterations).
     double cfl = 0.0;
     double cfl_last_residual = 0.0;
     bool cfl_last_second_order = false;
+    long long cfl_level_iterations = 0;
 };
 
 // components: rank 0's values are written (the other ranks' are ignored).
