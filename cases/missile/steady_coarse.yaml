@@ -26,7 +26,7 @@ numerics:
   # implicit solve per iteration on the assembled first-order Jacobian (a defect
   # correction, as SU2's implicit Euler) at an adaptive CFL up to 100, its block ILU kept
   # for up to 10 iterations while the CFL stays and the residual falls: the same converged
-  # flow as LU-SGS alone in 293 iterations instead of 691, 0.457 of its time on 2 ranks
+  # flow as LU-SGS alone in 293 iterations instead of 691, 0.476 of its time on 2 ranks
   # (scripts/bench-steady.sh; docs/performance.md, session 23). Not robust beyond that:
   # cfl_max 200 diverged, a freeze at 1.0 orders too; the medium mesh needs the freeze at
   # 2.0 (steady_medium.yaml). Before (sessions 16-22): frozen at 2.5 orders, matrix-free
