@@ -30,12 +30,14 @@ void CflControl::observe(long long iteration, double residual, bool second_order
     // The residual reported is that of the state the iteration started from: it answers
     // for the previous update. A change of order (first to second) is not a rise.
     if (!comparable) return;
-    const bool level = !(residual < last) && !(residual > settings_.rise_tolerance * last);
-    level_iterations_ = level ? level_iterations_ + 1 : 0;
     if (residual < last) {
         cfl_ *= settings_.growth;
-    } else if (!level || (settings_.stall_iterations > 0 &&
-                          level_iterations_ >= settings_.stall_iterations)) {
+        level_iterations_ = 0;
+    } else if (residual > settings_.rise_tolerance * last) {
+        cfl_ *= settings_.cut;
+        level_iterations_ = 0;
+    } else if (++level_iterations_ >= settings_.stall_iterations &&
+               settings_.stall_iterations > 0) { // level too long: a creep
         cfl_ *= settings_.cut;
         level_iterations_ = 0;
     }

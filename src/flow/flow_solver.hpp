@@ -333,6 +333,11 @@ class FlowSolver {
     void compute_spectral_radii();
     void spatial_residual(bool second_order);
     bool second_order_now() const;
+    // Steady with preconditioner_refresh_iterations > 1: factors may outlive their
+    // iteration, so the state they were built at is kept for checkpoints.
+    bool keeps_steady_factors() const {
+        return time_step_ == 0.0 && settings_.preconditioner_refresh_iterations > 1;
+    }
     double spectral_sum(Index cell) const; // sum over the cell's faces of lambda |S|, m^3/s
     double bdf_diagonal() const;           // 1.5 / dt (BDF2), 1 / dt (BDF1) or 0 (steady)
     void compute_lusgs_diagonal(double cfl);

@@ -121,7 +121,7 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below,
         block_jacobian_cfl_version_ = cell_cfl_version_;
         block_jacobian_cfl_ = cfl;
         block_jacobian_age_ = 0;
-        if (time_step_ == 0.0 && settings_.preconditioner_refresh_iterations > 1)
+        if (keeps_steady_factors())
             block_jacobian_state_ = state_; // for a checkpoint (kept_preconditioner)
         stale_preconditioner_builds_ += stale;
         block_jacobian_inherited_ = false;
@@ -229,8 +229,7 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below,
 
 FlowSolver::KeptPreconditioner FlowSolver::kept_preconditioner() const {
     KeptPreconditioner kept;
-    if (time_step_ != 0.0 || settings_.preconditioner_refresh_iterations <= 1 ||
-        !block_jacobian_current_ || block_jacobian_state_.empty())
+    if (!keeps_steady_factors() || !block_jacobian_current_ || block_jacobian_state_.empty())
         return kept;
     kept.state = block_jacobian_state_;
     kept.cfl = block_jacobian_cfl_;
@@ -240,12 +239,19 @@ FlowSolver::KeptPreconditioner FlowSolver::kept_preconditioner() const {
 }
 
 // The build of newton_krylov_iterate from the same inputs: the state's primitives, boundary
-// ghosts and spectral radii, the pseudo-time term of the CFL number, then the Jacobian.
+// ghosts and spectral radii, the pseudo-time term of the CFL number, then the Jacobian of
+// the cells' states (kept factors are refused at face states, which would need the
+// gradients and limiter of that moment too).
 void FlowSolver::restore_preconditioner(const KeptPreconditioner& kept) {
     if (kept.state.empty() || settings_.preconditioner == "scalar") return;
+    auto primitives_of_state = [&] {
+        exchange_state();
+        compute_primitives();
+        compute_boundary_ghosts();
+    };
     std::vector<double> current = state_;
     state_ = kept.state;
-    spatial_residual(second_order_now());
+    primitives_of_state();
     compute_spectral_radii();
     compute_lusgs_diagonal(kept.cfl);
     build_block_jacobian();
@@ -256,7 +262,7 @@ void FlowSolver::restore_preconditioner(const KeptPreconditioner& kept) {
     block_jacobian_age_ = kept.age;
     newton_start_relative_ = kept.last_relative;
     state_ = std::move(current);
-    spatial_residual(second_order_now()); // the state's own primitives and residual again
+    primitives_of_state(); // the state's own again
     surface_current_ = false;
 }
 
