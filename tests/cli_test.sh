@@ -145,6 +145,21 @@ hybrid_case wedge_hybrid 300
 check "wedge, LU-SGS then Newton-Krylov" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_hybrid.yaml"
 check_output "converges 12 orders within 100 iterations" "$work/out.txt" "converged after [0-9]\{2\} iterations: residual fell 1[2-9]"
 check_output "the Newton iterations adapt the CFL (to cfl_max 1e4 at the end)" "$work/out.txt" "CFL 1e+04  "
+check_output "and name their GMRES solves (mean iterations, largest residual)" "$work/out.txt" "CFL 1e+04  GMRES [0-9.]* it to [0-9.]*e-[0-9]*  "
+# Each row's GMRES solve: none in the LU-SGS rows, 1-20 iterations in the Newton rows, the
+# matrix-free products 1 + iterations evaluations, the end at the tolerance (0.05, the
+# default) unless at krylov_iterations.
+check "the history holds each Newton iteration's GMRES iterations and residual" /usr/bin/python3 -c "
+import h5py, sys
+f = h5py.File('$work/flow/wedge_hybrid_history.h5')
+c = f['/history'].attrs['columns'].decode().split(',')
+h = f['/history'][:-1]  # the last row: the converged state, no iteration
+n, r, e = (h[:, c.index(k)] for k in ('linear_iterations', 'linear_residual', 'residual_evaluations'))
+newton = n > 0
+print(int(newton.sum()), 'Newton rows of', len(h))
+sys.exit(0 if 3 <= newton.sum() < len(h) - 20 and all(newton[int(newton.argmax()):])
+         and ((n[newton] <= 20) & (e[newton] == 1 + n[newton])).all()
+         and ((r[newton] <= 0.05) | (n[newton] == 20)).all() and (r[~newton] == 0).all() else 1)"
 hybrid_case wedge_hybrid_first 66
 check "the same to iteration 66 (Newton since about 61)" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_hybrid_first.yaml"
 hybrid_case wedge_hybrid_second 300 "$work/flow/wedge_hybrid_first_checkpoint.h5"
@@ -338,7 +353,7 @@ check "unsteady restart continues bit for bit (U^n)" h5diff "$work/flow/spin_ful
 check "unsteady restart continues bit for bit (U^n-1)" h5diff "$work/flow/spin_full_checkpoint.h5" "$work/flow/spin_second_checkpoint.h5" /fields/state_n /fields/state_n
 spin_case spin_full 4 "$work/flow/spin_restart_from.h5"
 check "a run restarted from its own earlier checkpoint" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_full.yaml"
-check "keeps one history row per step (steps 2, 3 replaced, not repeated)" bash -c "h5ls '$work/flow/spin_full_history.h5/history' | grep -q '{4/Inf, 23}'"
+check "keeps one history row per step (steps 2, 3 replaced, not repeated)" bash -c "h5ls '$work/flow/spin_full_history.h5/history' | grep -q '{4/Inf, 24}'"
 # Stopping early (a batch scheduler's wall-time limit): --max-wall-time and SIGTERM finish
 # the iteration or step in hand, write a checkpoint, say so and exit 4; a restart continues.
 flow_case wedge_long 100000
@@ -688,7 +703,7 @@ print("largest relative difference %.3e" % worst)
 sys.exit(0 if worst <= tolerance else 1)
 PY
 }
-check "1 rank and 2 ranks: the same modal history (1e-10)" compare_histories "$work/coupled/one/coupled_1_history.h5" "$work/coupled/two/coupled_2_history.h5" 1e-10 subiterations,residual_evaluations,residual_drop_orders,force_change
+check "1 rank and 2 ranks: the same modal history (1e-10)" compare_histories "$work/coupled/one/coupled_1_history.h5" "$work/coupled/two/coupled_2_history.h5" 1e-10 subiterations,residual_evaluations,linear_iterations,residual_drop_orders,force_change
 check "and the same mesh nodes" /usr/bin/python3 -c "
 import sys, h5py, numpy as np
 a = h5py.File('$work/coupled/one/coupled_1.h5')['/mesh/nodes'][...]
@@ -834,7 +849,7 @@ check "coupled AGARD wing, 6 steps on 1 rank" "${mpirun[@]}" -np 1 "$spinflex" r
 check_output "prints the free stream of the flutter point" "$work/out.txt" "free stream: M 0.901, V 274.27 m/s, rho 0.0995 kg/m^3, p 6585.69 Pa"
 check_output "and rescales the steady flow to it" "$work/out.txt" "another free stream of the same Mach number, rescaled"
 check "coupled AGARD wing, 6 steps on 2 ranks" "${mpirun[@]}" -np 2 "$spinflex" run "$work/agard_2.yaml"
-check "1 rank and 2 ranks: the same generalized forces and displacements (1e-10)" compare_histories "$work/agard/one/agard_1_history.h5" "$work/agard/two/agard_2_history.h5" 1e-10 subiterations,residual_evaluations,residual_drop_orders,force_change 7
+check "1 rank and 2 ranks: the same generalized forces and displacements (1e-10)" compare_histories "$work/agard/one/agard_1_history.h5" "$work/agard/two/agard_2_history.h5" 1e-10 subiterations,residual_evaluations,linear_iterations,residual_drop_orders,force_change 7
 agard_case agard_search 60 search
 check "flutter search, 2 points of 60 steps" exits_0_or_3 "${mpirun[@]}" -np 2 "$spinflex" flutter "$work/agard_search.yaml" --speed-index 0.30:0.40 --max-points 2
 check_output "identifies each point's flutter mode" "$work/out.txt" "speed index 0.40000: flutter mode .* Hz (omega/omega_alpha .*), damping ratio"

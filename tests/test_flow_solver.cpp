@@ -800,6 +800,40 @@ TEST(FlowSolver, NewtonKrylovConvergesTheWedgeWithEveryPreconditioner) {
     }
 }
 
+TEST(FlowSolver, AnIterationReportsItsGmresSolve) {
+    // The report's linear_iterations / linear_residual are GMRES's own: bounded by the
+    // settings, the evaluations 1 + iterations of a matrix-free solve, and from one state
+    // a longer solve ends at a smaller residual (GMRES minimises it over nested spaces).
+    DistributedMesh distributed = distribute_mesh(world(), test::mesh("wedge.msh"));
+    GasModel gas;
+    auto iterate_once = [&](PseudoTimeSolver method, int iterations, double tolerance) {
+        FlowSettings settings = wedge_settings(gas);
+        settings.pseudo_time_solver = method;
+        settings.krylov_iterations = iterations;
+        settings.krylov_tolerance = tolerance;
+        settings.preconditioner = "block_ilu";
+        FlowSolver solver(world(), distributed, settings);
+        for (int k = 0; k < 3; ++k) // away from the uniform start
+            solver.iterate(5.0, 1e-10);
+        return solver.iterate(50.0, 1e-10);
+    };
+    const ResidualReport lu_sgs = iterate_once(PseudoTimeSolver::lu_sgs, 20, 0.05);
+    EXPECT_EQ(lu_sgs.linear_iterations, 0);
+    EXPECT_EQ(lu_sgs.linear_residual, 0.0);
+    const ResidualReport loose = iterate_once(PseudoTimeSolver::newton_krylov, 20, 0.05);
+    EXPECT_GE(loose.linear_iterations, 1);
+    EXPECT_LE(loose.linear_iterations, 20);
+    EXPECT_EQ(loose.residual_evaluations, 1 + loose.linear_iterations);
+    EXPECT_TRUE(loose.linear_residual <= 0.05 || loose.linear_iterations == 20);
+    const ResidualReport one = iterate_once(PseudoTimeSolver::newton_krylov, 1, 1e-12);
+    const ResidualReport six = iterate_once(PseudoTimeSolver::newton_krylov, 6, 1e-12);
+    EXPECT_EQ(one.linear_iterations, 1);
+    EXPECT_EQ(six.linear_iterations, 6);
+    EXPECT_GT(one.linear_residual, 0.0);
+    EXPECT_LT(six.linear_residual, one.linear_residual);
+    EXPECT_LT(one.linear_residual, 1.0);
+}
+
 TEST(FlowSolver, LuSgsThenNewtonKrylovConvergesTheProblemLuSgsFreezesInFewerIterations) {
     // The hybrid runs LU-SGS up to the limiter's freeze, so both runs freeze the same
     // factors and then solve the same discrete problem: converged 10 orders, their states

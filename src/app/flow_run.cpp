@@ -111,6 +111,14 @@ class FlowRun {
     long long newton_iterations_ = 0; // of this run (a restart counts its own)
     CflControl cfl_;
     double last_cfl_ = 0.0; // the CFL number of the last iteration
+    // The Newton-Krylov iterations' GMRES solves since the last progress line: their number,
+    // iterations and the largest relative residual one ended at (for the line).
+    struct LinearSolves {
+        int solves = 0;
+        long long iterations = 0;
+        double largest_residual = 0.0;
+    } linear_since_line_;
+    std::string linear_solves_text();
     const RunLog log;
     std::string checkpoint_path_, solution_path_, history_path_;
     std::unique_ptr<Hdf5File> history_file_;
@@ -174,7 +182,7 @@ void FlowRun::open_history() {
         *history_file_, "/history",
         std::vector<std::string>{"iteration", "time", "residual", "relative", "subiterations",
                                  "residual_evaluations", "cx", "cy", "cz", "cmx", "cmy", "cmz",
-                                 "cl", "cd", "cfl"});
+                                 "cl", "cd", "cfl", "linear_iterations", "linear_residual"});
     if (continues) history_->keep_rows_before(double(first_iteration_));
     if (!continues) write_provenance(*history_file_, paths_.provenance);
 }
@@ -184,11 +192,24 @@ Coefficients FlowRun::record(long long iteration, const ResidualReport& residual
     const Coefficients c = coefficients(solver_, case_.forces, FlowSolver::Surface::last_evaluated);
     const WindCoefficients w = wind_axes(c, case_.flow.freestream.velocity);
     if (history_)
-        history_->append(std::vector<double>{double(iteration), 0.0, residual.density_rms,
-                                             residual.relative, 0.0,
-                                             double(residual.residual_evaluations), c.cx, c.cy,
-                                             c.cz, c.cmx, c.cmy, c.cmz, w.cl, w.cd, last_cfl_});
+        history_->append(std::vector<double>{
+            double(iteration), 0.0, residual.density_rms, residual.relative, 0.0,
+            double(residual.residual_evaluations), c.cx, c.cy, c.cz, c.cmx, c.cmy, c.cmz, w.cl,
+            w.cd, last_cfl_, double(residual.linear_iterations), residual.linear_residual});
     return c;
+}
+
+// "GMRES 14.5 it to 4.9e-02  ": the mean iterations of the GMRES solves since the last
+// progress line and the largest relative residual one ended at (empty without a solve);
+// starts the count again.
+std::string FlowRun::linear_solves_text() {
+    LinearSolves& linear = linear_since_line_;
+    char text[64] = "";
+    if (linear.solves > 0)
+        std::snprintf(text, sizeof text, "GMRES %.1f it to %.1e  ",
+                      double(linear.iterations) / linear.solves, linear.largest_residual);
+    linear = {};
+    return text;
 }
 
 // Which of the two freezes acted: the drop (freeze_limiter_after_orders) or the stall.
@@ -313,6 +334,12 @@ int FlowRun::run_steady() {
         refrozen = false;
         completed = done ? iteration : iteration + 1;
         const Coefficients c = record(iteration, residual);
+        if (residual.linear_iterations > 0) {
+            LinearSolves& linear = linear_since_line_;
+            ++linear.solves;
+            linear.iterations += residual.linear_iterations;
+            linear.largest_residual = std::max(linear.largest_residual, residual.linear_residual);
+        }
         if (iteration % paths_.progress_every == 0 || done) {
             const double per_iteration =
                 std::chrono::duration<double>(Clock::now() - last).count() /
@@ -321,10 +348,10 @@ int FlowRun::run_steady() {
             last_logged = iteration;
             const WindCoefficients w = wind_axes(c, case_.flow.freestream.velocity);
             log("[%8.2f s] iter %6lld  res %.3e (%6.2f orders)  CX %+.5f  CY %+.5f  CZ %+.5f  "
-                "Cm_y %+.5f  CL %+.5f  CD %+.5f  CFL %.3g  %.3f s/iter  ETA %.0f s\n",
+                "Cm_y %+.5f  CL %+.5f  CD %+.5f  CFL %.3g  %s%.3f s/iter  ETA %.0f s\n",
                 elapsed(), iteration, residual.density_rms, -std::log10(residual.relative), c.cx,
-                c.cy, c.cz, c.cmy, w.cl, w.cd, last_cfl_, per_iteration,
-                per_iteration * double(last_iteration - iteration));
+                c.cy, c.cz, c.cmy, w.cl, w.cd, last_cfl_, linear_solves_text().c_str(),
+                per_iteration, per_iteration * double(last_iteration - iteration));
         }
         if (!done) refreeze_after_iteration();
         // After the refreeze: a restart from this checkpoint continues bit for bit.

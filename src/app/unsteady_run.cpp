@@ -268,6 +268,7 @@ void UnsteadyRun::open_history() {
                                            "time",
                                            "subiterations",
                                            "residual_evaluations",
+                                           "linear_iterations",
                                            "residual_drop_orders",
                                            "force_change",
                                            "cx",
@@ -356,6 +357,7 @@ void UnsteadyRun::record(const StepReport& report) {
                                               report.time_s,
                                               double(report.subiterations),
                                               double(report.residual_evaluations),
+                                              double(report.linear_iterations),
                                               report.residual_drop_orders,
                                               report.force_change,
                                               c.inertial.cx,
@@ -532,7 +534,11 @@ int UnsteadyRun::run() {
         else
             surface_->resume(first_step_);
     }
-    if (new_run_ && coupled_) record(StepReport{0, 0.0, 0, 0, 0.0, 0.0, false, initial_motion_});
+    if (new_run_ && coupled_) { // row 0: the initial state
+        StepReport initial;
+        initial.motion = initial_motion_;
+        record(initial);
+    }
     std::string stop = "";
     if (coupled_ && coupled_->aeroelastic.force_tolerance > 0) {
         const AeroelasticSettings& a = coupled_->aeroelastic;

@@ -163,6 +163,7 @@ StepReport AeroelasticStep::advance() {
         residual = flow_.iterate(cfl, last ? 1e300 : target,
                                  modal_ && !last ? forces_settled : StopTest{});
         report.residual_evaluations += residual.residual_evaluations;
+        report.linear_iterations += residual.linear_iterations;
         if (residual.converged) break;
         if (interrupt)
             if (std::string reason = interrupt(); !reason.empty()) throw StepInterrupted(reason);

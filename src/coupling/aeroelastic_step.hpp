@@ -32,6 +32,7 @@ struct StepReport {
     long long step = 0; // physical steps completed
     double time_s = 0.0;
     int subiterations = 0, residual_evaluations = 0;
+    int linear_iterations = 0; // GMRES iterations of the step's Newton-Krylov sub-iterations
     double residual_drop_orders = 0.0;
     double force_change = 0.0;    // relative change of Q in the last sub-iteration (coupled)
     bool force_converged = false; // the sub-iterations stopped on it

@@ -643,8 +643,15 @@ void FlowSolver::set_limiter(std::vector<double> factors, bool frozen) {
 double FlowSolver::refreeze_limiter(double relaxation, double keep_below) {
     if (!limiter_frozen_) throw Error("refreeze_limiter needs a frozen limiter");
     const std::vector<double> frozen = frozen_limiter_;
+    // The live limiter of the state (its factors written into frozen_limiter_): the
+    // gradients alone, not the fluxes - the next evaluation computes the residual with the
+    // factors this leaves (a full second-order residual here cost 3 % of a frozen-phase
+    // iteration and was never read).
     limiter_frozen_ = false;
-    spatial_residual(true); // writes the current state's factors into frozen_limiter_
+    exchange_state();
+    compute_primitives();
+    compute_boundary_ghosts();
+    compute_gradients();
     limiter_frozen_ = true;
     surface_current_ = false;
     double change = 0.0;

@@ -155,8 +155,12 @@ struct ResidualReport {
     double density_rms = 0.0;     // RMS over all cells of (residual of rho) / volume, kg/(m^3 s)
     double relative = 1.0;        // density_rms over the first one of the run (or the step)
     int residual_evaluations = 1; // spent by the iteration (Newton-Krylov: 1 + GMRES iterations)
-    bool converged = false;       // a stop criterion held: the state was left as it was
-    bool second_order = false;    // the residual is that of the second-order scheme
+    // A Newton-Krylov iteration's linear solve: GMRES's iterations and its relative residual
+    // |b - A M^-1 y| / |b| at the end (0 and 0 for an LU-SGS iteration or a stop before it).
+    int linear_iterations = 0;
+    double linear_residual = 0.0;
+    bool converged = false;    // a stop criterion held: the state was left as it was
+    bool second_order = false; // the residual is that of the second-order scheme
 };
 
 // Asked by iterate with the residual of the state it starts from (after the residual and

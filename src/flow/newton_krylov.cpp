@@ -224,6 +224,8 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below,
     check_state();
     report.residual_evaluations =
         1 + (settings_.krylov_first_order_jacobian ? 0 : linear.iterations);
+    report.linear_iterations = linear.iterations;
+    report.linear_residual = linear.relative_residual;
     return report;
 }
 
