@@ -219,9 +219,9 @@ void FlowRun::log_freeze(long long iteration, const ResidualReport& residual) co
         -std::log10(residual.density_rms / solver_.second_order_residual_reference());
     if (stall > 0 && solver_.limiter_stall().second >= stall)
         log("[%8.2f s] iter %6lld  the limiter froze after %d iterations without a new low of "
-            "the second-order residual, %.2f orders below its first "
+            "the second-order residual, %.2f orders %s its first "
             "(freeze_limiter_after_stall_iterations)\n",
-            elapsed(), iteration, stall, drop);
+            elapsed(), iteration, stall, std::abs(drop), drop < 0.0 ? "above" : "below");
     else
         log("[%8.2f s] iter %6lld  the limiter froze %.2f orders below the first second-order "
             "residual (freeze_limiter_after_orders)\n",
