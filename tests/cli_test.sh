@@ -28,6 +28,11 @@ check_output() { # description, file, pattern: the last command's output contain
   grep -q -- "$3" "$2"
   report "$1" $?
 }
+check_no_output() { # description, file, pattern: the last command's output lacks the pattern
+  # (not `check ... grep`: check sends its command's output to out.txt, emptying it first)
+  ! grep -q -- "$3" "$2"
+  report "$1" $?
+}
 exits_0_or_3() { # command: converged (0) or ended without its target (3), both fine here
   "$@"
   local code=$?
@@ -119,6 +124,7 @@ check "wedge flow on 2 ranks" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_
 check_output "prints residuals and forces" "$work/out.txt" "iter .* res .* orders.* CX"
 check_output "and where the set-up's time went" "$work/out.txt" "read .*wedge.msh ([0-9]* cells, fingerprint [0-9a-f]*), partitioned: .* (read [0-9.]* s, METIS [0-9.]* s, split [0-9.]* s, send [0-9.]* s, local meshes [0-9.]* s)"
 check_output "says plainly that it did not converge" "$work/out.txt" "NOT converged after 120 iterations"
+check_no_output "and, with no Newton-Krylov iterations, says nothing of GMRES" "$work/out.txt" "GMRES"
 check_output "and where its residual is largest" "$work/out.txt" "the largest density residual [0-9.e+-]* kg/(m^3 s) ([0-9.e+-]* times the RMS) is in cell [0-9]* at (.*) m: density [0-9.e+-]* kg/m^3, pressure [0-9.e+-]* Pa, Mach [0-9.e+-]*$"
 check_output "and reports its peak memory" "$work/out.txt" "peak memory [0-9]* MB on the largest rank ([0-9.]* KB per owned cell), [0-9.]* GB in all"
 check "no abort banner of mpirun" test "$(grep -c 'non-zero' "$work/out.txt" "$work/err.txt" | awk -F: '{s += $2} END {print s}')" -eq 0
@@ -160,6 +166,13 @@ print(int(newton.sum()), 'Newton rows of', len(h))
 sys.exit(0 if 3 <= newton.sum() < len(h) - 20 and all(newton[int(newton.argmax()):])
          and ((n[newton] <= 20) & (e[newton] == 1 + n[newton])).all()
          and ((r[newton] <= 0.05) | (n[newton] == 20)).all() and (r[~newton] == 0).all() else 1)"
+# A Newton phase whose GMRES makes no headway (1 iteration, the scalar preconditioner): its
+# unconverged end says that the linear solves held it back, and what to change.
+hybrid_case wedge_weak 100
+sed -i -e 's/preconditioner: block_ilu, krylov_iterations: 20}/preconditioner: scalar, krylov_iterations: 1}/' "$work/wedge_weak.yaml"
+check "wedge, Newton-Krylov with 1 GMRES iteration, 100 iterations" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_weak.yaml"
+check_output "ends unconverged" "$work/out.txt" "NOT converged after 100 iterations"
+check_output "naming the weak linear solves" "$work/out.txt" "note: the GMRES solves of the last 10 Newton-Krylov iterations ended at 0\.[5-9][0-9]-[01]\.[0-9]* of their start residual (numerics.krylov_tolerance 0.05, krylov_iterations 1): the linear solves held the run back; raise krylov_iterations or lower the CFL number"
 hybrid_case wedge_hybrid_first 66
 check "the same to iteration 66 (Newton since about 61)" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wedge_hybrid_first.yaml"
 hybrid_case wedge_hybrid_second 300 "$work/flow/wedge_hybrid_first_checkpoint.h5"
@@ -860,7 +873,7 @@ assert f['/points'].shape == (2, 6), f['/points'].shape
 assert list(f['/points'][:, 0]) == [0.30, 0.40]"
 check "a second call resumes and redoes no finished point" exits_0_or_3 "${mpirun[@]}" -np 2 "$spinflex" flutter "$work/agard_search.yaml" --speed-index 0.30:0.40 --max-points 2
 check_output "saying so" "$work/out.txt" "agard_search_flutter.h5: 2 finished points, resuming"
-check "and runs no point" bash -c "! grep -q 'mesh motion' '$work/out.txt'"
+check_no_output "and runs no point" "$work/out.txt" "mesh motion"
 check "damping identification of a history" "$spinflex" damping "$work/agard/search/agard_search_vf0.40000/agard_search_vf0.40000_history.h5" --modes 1,2
 check_output "prints frequencies, damping ratios and the fit" "$work/out.txt" "fit quality: RMS(fit - signal) / RMS(signal) = "
 

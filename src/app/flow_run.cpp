@@ -11,9 +11,11 @@
 #include "io/time_history.hpp"
 #include "mesh/quality.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <memory>
 #include <utility>
@@ -22,6 +24,12 @@ namespace spinflex::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// A run's last weak_solve_window GMRES solves all ending above weak_solve_residual of their
+// start residual is called out at its unconverged end: a solve that far from its tolerance
+// gives a step little better than none.
+constexpr std::size_t weak_solve_window = 10;
+constexpr double weak_solve_residual = 0.5;
 
 // A steady checkpoint: the state, and the limiter (frozen or not) and the state that the
 // kept block preconditioner was built at (preconditioner_refresh_iterations) for an exact
@@ -119,6 +127,11 @@ class FlowRun {
         double largest_residual = 0.0;
     } linear_since_line_;
     std::string linear_solves_text();
+    // The relative residuals the last Newton-Krylov iterations' GMRES solves ended at (at
+    // most weak_solve_window of them): all above weak_solve_residual at a run's unconverged
+    // end says the linear solves, not the nonlinear iteration, held it back.
+    std::deque<double> recent_linear_residuals_;
+    void note_weak_linear_solves() const;
     const RunLog log;
     std::string checkpoint_path_, solution_path_, history_path_;
     std::unique_ptr<Hdf5File> history_file_;
@@ -210,6 +223,19 @@ std::string FlowRun::linear_solves_text() {
                       double(linear.iterations) / linear.solves, linear.largest_residual);
     linear = {};
     return text;
+}
+
+void FlowRun::note_weak_linear_solves() const {
+    const std::deque<double>& recent = recent_linear_residuals_;
+    if (recent.size() < weak_solve_window) return;
+    const auto [least, largest] = std::minmax_element(recent.begin(), recent.end());
+    if (*least <= weak_solve_residual) return;
+    const FlowSettings& flow = case_.flow;
+    log("[%8.2f s] note: the GMRES solves of the last %zu Newton-Krylov iterations ended at "
+        "%.2f-%.2f of their start residual (numerics.krylov_tolerance %g, krylov_iterations "
+        "%d): the linear solves held the run back; raise krylov_iterations or lower the CFL "
+        "number\n",
+        elapsed(), recent.size(), *least, *largest, flow.krylov_tolerance, flow.krylov_iterations);
 }
 
 // Which of the two freezes acted: the drop (freeze_limiter_after_orders) or the stall.
@@ -335,6 +361,9 @@ int FlowRun::run_steady() {
         completed = done ? iteration : iteration + 1;
         const Coefficients c = record(iteration, residual);
         if (residual.linear_iterations > 0) {
+            recent_linear_residuals_.push_back(residual.linear_residual);
+            if (recent_linear_residuals_.size() > weak_solve_window)
+                recent_linear_residuals_.pop_front();
             LinearSolves& linear = linear_since_line_;
             ++linear.solves;
             linear.iterations += residual.linear_iterations;
@@ -396,6 +425,7 @@ int FlowRun::run_steady() {
             "max_iterations and continue with --restart %s)\n",
             elapsed(), last_iteration, reached, checkpoint_path_.c_str());
         log("[%8.2f s] %s\n", elapsed(), describe(solver_.largest_density_residual()).c_str());
+        note_weak_linear_solves();
     }
     if (iteration_checks_ > 0)
         log("[%8.2f s] the limiter was checked after %lld unconverged iterations of the frozen "
