@@ -94,7 +94,7 @@ for variant in $variants; do
   grep -q "^  preconditioner_refresh: " "$work/$variant.yaml" || { echo "bench-step.sh: no block_ilu preconditioner in $work/$variant.yaml" >&2; exit 1; }
 done
 
-summarise() { # variant -> "s/step_all s/step_after evaluations_all evaluations_after orders_min"
+summarise() { # variant -> "s/step_all s/step_after evaluations_all evaluations_after orders_min gmres_after"
   /usr/bin/python3 - "$work/$1/$1_history.h5" <<'PY'
 import sys, h5py
 f = h5py.File(sys.argv[1])
@@ -103,8 +103,9 @@ h = f["/history"][1:]
 get = lambda name: h[:, columns.index(name)]
 total = get("seconds_flow") + get("seconds_motion") + get("seconds_coupling")
 evaluations, orders = get("residual_evaluations"), get("residual_drop_orders")
-print("%.4f %.4f %.2f %.2f %.2f" % (total.mean(), total[10:].mean(), evaluations.mean(),
-                                    evaluations[10:].mean(), orders.min()))
+linear = get("linear_iterations")  # GMRES iterations of the step's Newton steps
+print("%.4f %.4f %.2f %.2f %.2f %.2f" % (total.mean(), total[10:].mean(), evaluations.mean(),
+                                         evaluations[10:].mean(), orders.min(), linear[10:].mean()))
 PY
 }
 best() { sort -g | head -1; }
@@ -125,11 +126,11 @@ cells=$(sed -n "s/.*[( ]\([0-9][0-9]*\) cells.*/\1/p" "$work/newton_step.log" | 
 echo "$label (${cells:-?} cells), 2 ranks: one steady LU-SGS iteration $lusgs s (best of all $(wc -l < "$work/lusgs.txt") measurements)"
 for variant in $variants; do
   neighbour=$(best < "$work/lusgs_$variant.txt")
-  sort -g "$work/$variant.txt" | head -1 | while read -r all after evaluations_all evaluations_after orders; do
+  sort -g "$work/$variant.txt" | head -1 | while read -r all after evaluations_all evaluations_after orders gmres; do
     label=${variant/kept/kept_${kept}_steps}
-    printf '%-20s steps 1-%d: %.3f s/step = %.1f LU-SGS iterations (%.1f residual evaluations); steps 11-%d: %.3f s/step = %.1f LU-SGS iterations (%.1f evaluations; %.1f of the LU-SGS iteration measured next to it, %.4f s); least drop %.2f orders\n' \
+    printf '%-20s steps 1-%d: %.3f s/step = %.1f LU-SGS iterations (%.1f residual evaluations); steps 11-%d: %.3f s/step = %.1f LU-SGS iterations (%.1f evaluations, %.1f GMRES iterations; %.1f of the LU-SGS iteration measured next to it, %.4f s); least drop %.2f orders\n' \
       "$label" "$steps" "$all" "$(awk -v a="$all" -v b="$lusgs" 'BEGIN { print a / b }')" "$evaluations_all" "$steps" "$after" \
-      "$(awk -v a="$after" -v b="$lusgs" 'BEGIN { print a / b }')" "$evaluations_after" \
+      "$(awk -v a="$after" -v b="$lusgs" 'BEGIN { print a / b }')" "$evaluations_after" "$gmres" \
       "$(awk -v a="$after" -v b="$neighbour" 'BEGIN { print a / b }')" "$neighbour" "$orders"
   done
 done
