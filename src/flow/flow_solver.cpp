@@ -645,8 +645,8 @@ double FlowSolver::refreeze_limiter(double relaxation, double keep_below) {
     const std::vector<double> frozen = frozen_limiter_;
     // The live limiter of the state (its factors written into frozen_limiter_): the
     // gradients alone, not the fluxes - the next evaluation computes the residual with the
-    // factors this leaves (a full second-order residual here cost 3 % of a frozen-phase
-    // iteration and was never read).
+    // factors this leaves (the full second-order residual computed here before was never
+    // read: its fluxes were about 3 % of a frozen-phase iteration by the profile).
     limiter_frozen_ = false;
     exchange_state();
     compute_primitives();
