@@ -356,6 +356,17 @@ YAML
 spin_case spin_full 4 "$work/flow/wedge_full_checkpoint.h5"
 check "spinning wedge, 4 steps" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_full.yaml"
 check_output "prints sub-iterations and residual evaluations" "$work/out.txt" "step .* sub-its, .* residuals"
+check_output "and the GMRES iterations of its Newton steps" "$work/out.txt" "step .* sub-its, .* residuals, .* GMRES it ("
+# Per step: 1 to 5 GMRES iterations per Newton step (krylov_iterations 5), each a
+# matrix-free product, i.e. a residual evaluation besides each Newton step's base one.
+check "the history's GMRES iterations agree with the sub-iterations and evaluations" /usr/bin/python3 -c "
+import h5py, sys
+f = h5py.File('$work/flow/spin_full_history.h5')
+c = f['/history'].attrs['columns'].decode().split(',')
+h = f['/history'][:]
+sub, evaluations, linear = (h[:, c.index(k)] for k in ('subiterations', 'residual_evaluations', 'linear_iterations'))
+print(list(zip(sub, evaluations, linear)))
+sys.exit(0 if len(h) == 4 and ((sub >= 1) & (linear >= sub) & (linear <= 5 * sub) & (evaluations >= linear + sub + 1)).all() else 1)"
 spin_case spin_first 2 "$work/flow/wedge_full_checkpoint.h5"
 check "spinning wedge, 2 steps" "${mpirun[@]}" -np 2 "$spinflex" run "$work/spin_first.yaml"
 cp "$work/flow/spin_first_checkpoint.h5" "$work/flow/spin_restart_from.h5"

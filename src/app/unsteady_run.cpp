@@ -427,10 +427,13 @@ void UnsteadyRun::log_progress(const StepReport& report) {
         std::snprintf(modal, sizeof modal, "  eta_1 %+.5f  eta_2 %+.5f  dQ %.1e", eta[0],
                       eta.size() > 1 ? eta[1] : 0.0, report.force_change);
     }
-    log("[%8.2f s] step %6lld  t %.5f s  %2d sub-its, %3d residuals (%.2f orders)%s  CX %+.5f  "
+    char gmres[32] = ""; // Newton-Krylov sub-iterations only
+    if (report.linear_iterations > 0)
+        std::snprintf(gmres, sizeof gmres, ", %3d GMRES it", report.linear_iterations);
+    log("[%8.2f s] step %6lld  t %.5f s  %2d sub-its, %3d residuals%s (%.2f orders)%s  CX %+.5f  "
         "CZ %+.5f  Cm_y %+.5f  %.2f s/step  ETA %.0f s\n",
         elapsed(), report.step, report.time_s, report.subiterations, report.residual_evaluations,
-        report.residual_drop_orders, modal, c.cx, c.cz, c.cmy, per_step,
+        gmres, report.residual_drop_orders, modal, c.cx, c.cz, c.cmy, per_step,
         per_step * double(steps - report.step));
     if (steps_at_limit_ > 0)
         log("           %d step(s) since the last line ended at time.max_subiterations; in step "
