@@ -26,10 +26,10 @@ numerics:
   # time, the same forces to 2e-5 (session 24, docs/performance.md)
   first_order_iterations: 10
   freeze_limiter_after_orders: 1.5
-  # or sooner, after 10 iterations without a new low of the residual (a live limiter at the
+  # or sooner, after 5 iterations without a new low of the residual (a live limiter at the
   # shock holds the medium mesh's residual at 1.8 orders; here the drop comes first, the
   # same iterations bit for bit)
-  freeze_limiter_after_stall_iterations: 10
+  freeze_limiter_after_stall_iterations: 5
   limiter_refreeze_tolerance: 0.005
   limiter_refreeze_every_iteration: true
   pseudo_time_solver: newton_krylov

@@ -17,11 +17,12 @@ numerics:
   # time, the same forces to 2e-5 (session 24, docs/performance.md)
   first_order_iterations: 10
   # frozen at 1.5 orders alone, the live limiter at the shock near the tip holds the
-  # residual at 1.8 orders (300 iterations, 148 s): the stall freezes it (about iteration
-  # 30), then 6 orders in 78 iterations, 54 s on 2 ranks (frozen at 0.75 orders instead:
-  # 71 iterations, 53 s; session 24, docs/performance.md)
+  # residual at 1.8 orders (300 iterations, 148 s): the stall freezes it, after 5 iterations
+  # without a new low (iteration 17), then 6 orders in 71 iterations, 44.9-48.8 s on 2 ranks
+  # (after 10: iteration 31, 78 iterations, 48.1-51.0 s side by side; 1 rank: 66
+  # iterations, CL within 1.9e-6; session 25, docs/performance.md)
   freeze_limiter_after_orders: 1.5
-  freeze_limiter_after_stall_iterations: 10
+  freeze_limiter_after_stall_iterations: 5
   limiter_refreeze_tolerance: 0.005
   limiter_refreeze_every_iteration: true
   pseudo_time_solver: newton_krylov
