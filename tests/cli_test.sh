@@ -877,6 +877,7 @@ check "1 rank and 2 ranks: the same generalized forces and displacements (1e-10)
 agard_case agard_search 60 search
 check "flutter search, 2 points of 60 steps" exits_0_or_3 "${mpirun[@]}" -np 2 "$spinflex" flutter "$work/agard_search.yaml" --speed-index 0.30:0.40 --max-points 2
 check_output "identifies each point's flutter mode" "$work/out.txt" "speed index 0.40000: flutter mode .* Hz (omega/omega_alpha .*), damping ratio"
+check_output "after running each (the marker the resumed call below must not print)" "$work/out.txt" "speed index 0.30000: V "
 check "writes the table of points" /usr/bin/python3 -c "
 import sys, h5py
 f = h5py.File('$work/agard/search/agard_search_flutter.h5')
@@ -884,7 +885,7 @@ assert f['/points'].shape == (2, 6), f['/points'].shape
 assert list(f['/points'][:, 0]) == [0.30, 0.40]"
 check "a second call resumes and redoes no finished point" exits_0_or_3 "${mpirun[@]}" -np 2 "$spinflex" flutter "$work/agard_search.yaml" --speed-index 0.30:0.40 --max-points 2
 check_output "saying so" "$work/out.txt" "agard_search_flutter.h5: 2 finished points, resuming"
-check_no_output "and runs no point" "$work/out.txt" "mesh motion"
+check_no_output "and runs no point" "$work/out.txt" "speed index [0-9.]*: V "
 check "damping identification of a history" "$spinflex" damping "$work/agard/search/agard_search_vf0.40000/agard_search_vf0.40000_history.h5" --modes 1,2
 check_output "prints frequencies, damping ratios and the fit" "$work/out.txt" "fit quality: RMS(fit - signal) / RMS(signal) = "
 
