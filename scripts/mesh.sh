@@ -26,10 +26,10 @@ case "$level_name" in
 esac
 case "$case_name" in
   missile|agard445|transonic_wing) geo="$here/cases/$case_name/$case_name.geo"; out_dir="$here/cases/$case_name/mesh" ;;
-  mixed_box|wedge|freestream_box) geo="$here/cases/verification/$case_name.geo"; out_dir="$here/cases/verification/mesh" ;;
+  mixed_box|wedge|freestream_box) geo="$here/cases/verification/$case_name.geo"; out_dir="$here/cases/verification/mesh"; verification=1 ;;
   *) echo "mesh.sh: unknown case '$case_name' (expected missile, agard445, transonic_wing, mixed_box, wedge or freestream_box)" >&2; exit 2 ;;
 esac
-if [ "$level" -eq 0 ] && [ "$case_name" != missile ] && [ "$case_name" != agard445 ] && [ "$case_name" != transonic_wing ]; then
+if [ "$level" -eq 0 ] && [ "${verification:-0}" = 1 ]; then
   echo "mesh.sh: level tiny is for the missile, agard445 and transonic_wing only" >&2; exit 2
 fi
 if { [ "$case_name" = agard445 ] || [ "$case_name" = transonic_wing ]; } && [ "$level" -gt 2 ]; then

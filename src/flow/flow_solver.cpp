@@ -270,10 +270,14 @@ ResidualReport FlowSolver::measure() {
 
 // The residual of the current state: halo states, primitives, boundary states, limited
 // gradients (frozen limiter if so set), spatial and unsteady terms.
-void FlowSolver::spatial_residual(bool second_order) {
+void FlowSolver::derive_from_state() {
     exchange_state();
     compute_primitives();
     compute_boundary_ghosts();
+}
+
+void FlowSolver::spatial_residual(bool second_order) {
+    derive_from_state();
     second_order_ = second_order;
     if (second_order_) compute_gradients();
     compute_residual();
@@ -648,9 +652,7 @@ double FlowSolver::refreeze_limiter(double relaxation, double keep_below) {
     // factors this leaves (the full second-order residual computed here before was never
     // read: its fluxes were about 3 % of a frozen-phase iteration by the profile).
     limiter_frozen_ = false;
-    exchange_state();
-    compute_primitives();
-    compute_boundary_ghosts();
+    derive_from_state();
     compute_gradients();
     limiter_frozen_ = true;
     surface_current_ = false;

@@ -347,6 +347,9 @@ class FlowSolver {
     void exchange_state();
     void compute_primitives();
     void compute_boundary_ghosts();
+    // The three above in order: what every use of state_ (a residual, the limiter, the
+    // Jacobian) needs first.
+    void derive_from_state();
     void compute_gradients();
     void wang_epsilons(double* epsilon) const;
     void compute_residual(); // residual_ of the owned cells (spatial + unsteady terms)

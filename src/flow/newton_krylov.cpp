@@ -246,14 +246,9 @@ FlowSolver::KeptPreconditioner FlowSolver::kept_preconditioner() const {
 // gradients and limiter of that moment too).
 void FlowSolver::restore_preconditioner(const KeptPreconditioner& kept) {
     if (kept.state.empty() || settings_.preconditioner == "scalar") return;
-    auto primitives_of_state = [&] {
-        exchange_state();
-        compute_primitives();
-        compute_boundary_ghosts();
-    };
     std::vector<double> current = state_;
     state_ = kept.state;
-    primitives_of_state();
+    derive_from_state();
     compute_spectral_radii();
     compute_lusgs_diagonal(kept.cfl);
     build_block_jacobian();
@@ -264,7 +259,7 @@ void FlowSolver::restore_preconditioner(const KeptPreconditioner& kept) {
     block_jacobian_age_ = kept.age;
     newton_start_relative_ = kept.last_relative;
     state_ = std::move(current);
-    primitives_of_state(); // the state's own again
+    derive_from_state(); // the state's own again
     surface_current_ = false;
 }
 
