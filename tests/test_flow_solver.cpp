@@ -961,6 +961,33 @@ TEST(FlowSolver, ASteadyJacobianKeptForSeveralNewtonIterationsChangesThePathOnly
     EXPECT_LT(2 * runs[1].builds, runs[0].builds);
 }
 
+TEST(FlowSolver, TheFrozenDissipationRoeJacobianChangesThePathOnly) {
+    // The same first-order-operator Newton phase with the face blocks from Roe's flux with
+    // |A| held fixed instead of finite differences: the residual is the same second-order
+    // one, so the converged states agree to the remaining residual (as the kept Jacobian's
+    // above); the blocks differ, so the iterations may.
+    DistributedMesh distributed = distribute_mesh(world(), test::mesh("wedge.msh"));
+    std::vector<KeptJacobianRun> runs;
+    for (const bool frozen_dissipation : {false, true}) {
+        FlowSettings settings = kept_jacobian_settings(1);
+        ASSERT_EQ(settings.flux, "roe");
+        settings.frozen_dissipation_jacobian = frozen_dissipation;
+        FlowSolver solver(world(), distributed, settings);
+        CflControl cfl(kept_jacobian_cfl());
+        runs.push_back(run_kept_jacobian(solver, cfl, 3000));
+        ASSERT_TRUE(runs.back().converged) << frozen_dissipation;
+    }
+    const GasModel gas;
+    const double difference =
+        largest_scaled_difference(distributed, wedge_settings(gas), runs[0].state, runs[1].state);
+    if (world().is_root())
+        std::printf("[ info ] wedge to 10 orders by the first-order operator: finite-difference "
+                    "blocks %d iterations, frozen-dissipation Roe blocks %d; states differ by "
+                    "%.2e\n",
+                    runs[0].iterations, runs[1].iterations, difference);
+    EXPECT_LT(difference, 1e-7);
+}
+
 TEST(FlowSolver, AKeptSteadyJacobianRestoredFromItsRecordContinuesBitForBit) {
     // What a checkpoint keeps (kept_preconditioner) builds the same factors in another
     // solver: from the same state, limiter and references both take the same next

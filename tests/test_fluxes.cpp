@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <random>
 
 using namespace spinflex;
@@ -86,6 +88,71 @@ TEST(Fluxes, JacobianProductIsTheDerivativeOfThePhysicalFlux) {
         for (int k = 0; k < 5; ++k)
             ASSERT_NEAR(product[k], difference[k], 1e-7 * scale_of(difference)) << k;
     }
+}
+
+namespace {
+// d flux / d q_k by central differences in the primitive variables (steps 1e-6 of each
+// variable's scale: relative error about 1e-10, the third derivative's).
+void central_primitive_derivatives(const std::function<FlowVector(const Primitive&)>& flux,
+                                   const Primitive& q, FlowVector* columns) {
+    const double scale = norm(q.velocity) + 300.0;
+    const double steps[5] = {1e-6 * q.density, 1e-6 * scale, 1e-6 * scale, 1e-6 * scale,
+                             1e-6 * q.pressure};
+    for (int k = 0; k < 5; ++k) {
+        Primitive plus = q, minus = q;
+        double* p[5] = {&plus.density, &plus.velocity.x, &plus.velocity.y, &plus.velocity.z,
+                        &plus.pressure};
+        double* m[5] = {&minus.density, &minus.velocity.x, &minus.velocity.y, &minus.velocity.z,
+                        &minus.pressure};
+        *p[k] += steps[k], *m[k] -= steps[k];
+        const FlowVector fp = flux(plus), fm = flux(minus);
+        for (int r = 0; r < 5; ++r)
+            columns[k][r] = (fp[r] - fm[r]) / (2.0 * steps[k]);
+    }
+}
+
+// The largest entry of a - b over the largest of scale's: a Roe side's derivatives vanish
+// in a supersonic flow from the other side, so they are measured on the physical flux's.
+double largest_column_error(const FlowVector* a, const FlowVector* b, const FlowVector* scale) {
+    double error = 0.0, size = 0.0;
+    for (int k = 0; k < 5; ++k)
+        for (int r = 0; r < 5; ++r)
+            error = std::max(error, std::abs(a[k][r] - b[k][r])),
+            size = std::max(size, std::abs(scale[k][r]));
+    return error / size;
+}
+} // namespace
+
+TEST(Fluxes, PrimitiveDerivativesOfThePhysicalAndTheFrozenDissipationRoeFlux) {
+    // The physical flux's columns are exact for any state; the Roe flux's, with |A| of the
+    // Roe average held fixed, are exact where the two states agree (the dissipation's
+    // change with the average multiplies U_R - U_L = 0) - away from the entropy fix's kink
+    // at |lambda| = delta, which random states miss - and off by O(|U_R - U_L|) otherwise.
+    std::mt19937 random(13);
+    double largest_apart = 0.0;
+    for (int trial = 0; trial < 200; ++trial) {
+        const Primitive q = random_state(random), other = random_state(random);
+        const Vec3 n = random_normal(random);
+        const double grid = std::uniform_real_distribution<double>(-100.0, 100.0)(random);
+        FlowVector analytic[5], difference[5];
+        physical_flux_primitive_derivatives(q, n, grid, air, analytic);
+        central_primitive_derivatives(
+            [&](const Primitive& s) { return physical_flux(s, n, grid, air); }, q, difference);
+        ASSERT_LT(largest_column_error(analytic, difference, difference), 1e-7) << trial;
+        FlowVector left[5], right[5];
+        roe_flux_primitive_derivatives(q, q, n, grid, air, left, right);
+        central_primitive_derivatives(
+            [&](const Primitive& s) { return roe_flux(s, q, n, grid, air); }, q, difference);
+        ASSERT_LT(largest_column_error(left, difference, analytic), 1e-6) << trial;
+        central_primitive_derivatives(
+            [&](const Primitive& s) { return roe_flux(q, s, n, grid, air); }, q, difference);
+        ASSERT_LT(largest_column_error(right, difference, analytic), 1e-6) << trial;
+        roe_flux_primitive_derivatives(q, other, n, grid, air, left, right);
+        central_primitive_derivatives(
+            [&](const Primitive& s) { return roe_flux(s, other, n, grid, air); }, q, difference);
+        largest_apart = std::max(largest_apart, largest_column_error(left, difference, analytic));
+    }
+    EXPECT_GT(largest_apart, 1e-3); // the frozen |A| is an approximation between states
 }
 
 TEST(Fluxes, GalileanInvariantWithTheGrid) {

@@ -1,7 +1,8 @@
 // The block preconditioner of the Newton-Krylov pseudo-time solver: the exact Jacobian
 // of the first-order residual with the run's numerical flux (Roe or AUSM+), each face's
 // two 5x5 blocks by one-sided finite differences of the flux in the conservative
-// variables of either cell (boundary faces: of the boundary flux in the interior state),
+// variables of either cell (boundary faces: of the boundary flux in the interior state) -
+// or, for Roe with frozen_dissipation_jacobian, analytically with |A| held fixed -
 // plus the pseudo-time and BDF terms on the diagonal; solved approximately by symmetric
 // block Gauss-Seidel sweeps over the owned cells (ghost corrections lagged, i.e. zero) or
 // by its block ILU(0), or applied as the operator of a defect correction.
@@ -129,6 +130,24 @@ void FlowSolver::build_block_jacobian() {
     // negative and its block NaN: at the missile's base corner p / (rho E) fell below
     // their 1e-7 step during a start, and the NaN filled the whole block ILU.
     const double velocity_step = 1e-7 * reference_values_[1]; // m/s: 1e-7 (|V| + c) free stream
+    // d q / d U: rho' = rho'; u_i' = (m_i' - u_i rho') / rho;
+    // p' = (gamma - 1) (|u|^2 / 2 rho' - u . m' + E').
+    auto chain = [&](const Primitive& q, const FlowVector* by_primitive, Block& block) {
+        const double g1 = gas.gamma - 1.0, inverse_density = 1.0 / q.density;
+        const double u[3] = {q.velocity.x, q.velocity.y, q.velocity.z};
+        const double half_speed_squared = 0.5 * dot(q.velocity, q.velocity);
+        for (int r = 0; r < 5; ++r) {
+            const double dp = by_primitive[4][r] * g1;
+            double density_column = by_primitive[0][r] + dp * half_speed_squared;
+            for (int i = 0; i < 3; ++i) {
+                const double du = by_primitive[1 + i][r] * inverse_density;
+                density_column -= du * u[i];
+                block(r, 1 + i) = du - dp * u[i];
+            }
+            block(r, 0) = density_column;
+            block(r, 4) = dp;
+        }
+    };
     auto derivative = [&](const Primitive& q, const FlowVector& base, auto&& flux_of,
                           Block& block) {
         FlowVector by_primitive[5]; // d F / d (rho, u, v, w, p)
@@ -145,22 +164,7 @@ void FlowSolver::build_block_jacobian() {
             for (int r = 0; r < 5; ++r)
                 by_primitive[k][r] = (f[r] - base[r]) / steps[k];
         }
-        // d q / d U: rho' = rho'; u_i' = (m_i' - u_i rho') / rho;
-        // p' = (gamma - 1) (|u|^2 / 2 rho' - u . m' + E').
-        const double g1 = gas.gamma - 1.0, inverse_density = 1.0 / q.density;
-        const double u[3] = {q.velocity.x, q.velocity.y, q.velocity.z};
-        const double half_speed_squared = 0.5 * dot(q.velocity, q.velocity);
-        for (int r = 0; r < 5; ++r) {
-            const double dp = by_primitive[4][r] * g1;
-            double density_column = by_primitive[0][r] + dp * half_speed_squared;
-            for (int i = 0; i < 3; ++i) {
-                const double du = by_primitive[1 + i][r] * inverse_density;
-                density_column -= du * u[i];
-                block(r, 1 + i) = du - dp * u[i];
-            }
-            block(r, 0) = density_column;
-            block(r, 4) = dp;
-        }
+        chain(q, by_primitive, block);
     };
     // The blocks of the flux at the reconstructed face states (second order, if asked):
     // d F(U_L, U_R) / d U_L stands for d F / d U_o, the gradients' part left out.
@@ -187,12 +191,19 @@ void FlowSolver::build_block_jacobian() {
         const Primitive qo = face_states ? reconstructed(o, x) : primitive(uo, gas);
         const Primitive qj =
             face_states ? reconstructed(j, x) : primitive(&state_[std::size_t(j) * 5], gas);
-        const FlowVector base = flux_(qo, qj, n, speed, gas); // one base flux for both sides
         Block left, right;
-        derivative(
-            qo, base, [&](const Primitive& q) { return flux_(q, qj, n, speed, gas); }, left);
-        derivative(
-            qj, base, [&](const Primitive& q) { return flux_(qo, q, n, speed, gas); }, right);
+        if (settings_.frozen_dissipation_jacobian) {
+            FlowVector by_left[5], by_right[5];
+            roe_flux_primitive_derivatives(qo, qj, n, speed, gas, by_left, by_right);
+            chain(qo, by_left, left);
+            chain(qj, by_right, right);
+        } else {
+            const FlowVector base = flux_(qo, qj, n, speed, gas); // one base flux for both
+            derivative(
+                qo, base, [&](const Primitive& q) { return flux_(q, qj, n, speed, gas); }, left);
+            derivative(
+                qj, base, [&](const Primitive& q) { return flux_(qo, q, n, speed, gas); }, right);
+        }
         left *= area, right *= area;
         // R_o += F |S|, R_j -= F |S|: d R_o / d U_j = right, d R_j / d U_o = -left.
         store_block(left, &face_blocks_[std::size_t(f) * 50]);

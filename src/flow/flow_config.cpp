@@ -208,6 +208,7 @@ FlowCase read_flow_case(const ConfigSection& root) {
                              "preconditioner_refresh_steps",
                              "preconditioner_refresh_iterations",
                              "ilu_ordering",
+                             "preconditioner_flux_jacobian",
                              "preconditioner_states",
                              "max_mach",
                              "subiteration_start",
@@ -323,6 +324,16 @@ FlowCase read_flow_case(const ConfigSection& root) {
         if (flow.ilu_streamwise && flow.preconditioner != "block_ilu")
             numerics.fail("ilu_ordering", "orders the block ILU's elimination: it needs "
                                           "preconditioner block_ilu");
+        const std::string flux_jacobian =
+            numerics.text("preconditioner_flux_jacobian", "finite_difference");
+        if (flux_jacobian != "finite_difference" && flux_jacobian != "frozen_dissipation")
+            numerics.fail("preconditioner_flux_jacobian",
+                          "unknown Jacobian '" + flux_jacobian +
+                              "' (valid: finite_difference, frozen_dissipation)");
+        flow.frozen_dissipation_jacobian = flux_jacobian == "frozen_dissipation";
+        if (flow.frozen_dissipation_jacobian && flow.flux != "roe")
+            numerics.fail("preconditioner_flux_jacobian",
+                          "frozen_dissipation is the Roe flux's Jacobian: it needs flux roe");
         const std::string states = numerics.text("preconditioner_states", "cells");
         if (states != "cells" && states != "faces")
             numerics.fail("preconditioner_states",

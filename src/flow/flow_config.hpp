@@ -12,6 +12,7 @@
 //                preconditioner_refresh: newton_step | physical_step,
 //                preconditioner_refresh_steps, preconditioner_refresh_iterations (steady),
 //                ilu_ordering: partition | streamwise,
+//                preconditioner_flux_jacobian: finite_difference | frozen_dissipation,
 //                preconditioner_states: cells | faces,
 //                subiteration_start: previous_step | extrapolated, max_mach}
 //   boundaries: {MARKER: slip_wall | symmetry | farfield | supersonic_inflow | supersonic_outflow}

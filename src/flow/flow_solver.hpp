@@ -142,6 +142,12 @@ struct FlowSettings {
     bool krylov_first_order_jacobian = false;
     // Block ILU: cells eliminated streamwise (true) or in the partition's order (false).
     bool ilu_streamwise = false;
+    // Block preconditioners with the Roe flux: each face's blocks from Roe's flux with the
+    // dissipation matrix |A| of the Roe average held fixed, analytically (true), or by
+    // finite differences of the whole flux, 11 fluxes per face (false). Exact where the two
+    // states agree; on the Roe wings 0.86-0.96 of the steady time (docs/performance.md,
+    // session 26).
+    bool frozen_dissipation_jacobian = false;
     // Block preconditioners of second-order residuals: each face's flux Jacobian at the
     // reconstructed face states (true: closer to the second-order Jacobian, the gradients'
     // dependence left out) or at the two cells' states (false: the first-order Jacobian).

@@ -33,6 +33,15 @@ FlowVector physical_flux_jacobian_product(const Primitive& q, const double* u, c
                                           const Vec3& normal, double grid_speed,
                                           const GasModel& gas);
 
+// d F / d q_k (k: rho, u, v, w, p), 5 columns of 5: of the exact flux of one state, and of
+// Roe's flux on either side with the dissipation's matrix |A| of the Roe average held
+// fixed (its change with the states is left out: exact where the two states agree).
+void physical_flux_primitive_derivatives(const Primitive& q, const Vec3& normal, double grid_speed,
+                                         const GasModel& gas, FlowVector* columns);
+void roe_flux_primitive_derivatives(const Primitive& left, const Primitive& right,
+                                    const Vec3& normal, double grid_speed, const GasModel& gas,
+                                    FlowVector* left_columns, FlowVector* right_columns);
+
 // By name ("roe", "ausm_plus", "rusanov"); throws with the list of valid names.
 NumericalFlux numerical_flux(const std::string& name);
 

@@ -15,6 +15,25 @@ FlowVector physical_flux(const Primitive& q, const Vec3& n, double grid_speed,
             energy * relative + q.pressure * normal_velocity};
 }
 
+void physical_flux_primitive_derivatives(const Primitive& q, const Vec3& n, double grid_speed,
+                                         const GasModel& gas, FlowVector* columns) {
+    const Vec3& v = q.velocity;
+    const double normal_velocity = dot(v, n), relative = normal_velocity - grid_speed;
+    const double speed_squared = dot(v, v);
+    const double energy = q.pressure / (gas.gamma - 1.0) + 0.5 * q.density * speed_squared;
+    const double u[3] = {v.x, v.y, v.z}, normal[3] = {n.x, n.y, n.z};
+    columns[0] = {relative, v.x * relative, v.y * relative, v.z * relative,
+                  0.5 * speed_squared * relative};
+    for (int i = 0; i < 3; ++i) {
+        FlowVector& column = columns[1 + i];
+        column[0] = q.density * normal[i];
+        for (int r = 0; r < 3; ++r)
+            column[1 + r] = q.density * ((r == i ? relative : 0.0) + u[r] * normal[i]);
+        column[4] = q.density * u[i] * relative + (energy + q.pressure) * normal[i];
+    }
+    columns[4] = {0.0, n.x, n.y, n.z, relative / (gas.gamma - 1.0) + normal_velocity};
+}
+
 FlowVector physical_flux_jacobian_product(const Primitive& q, const double* u, const double* du,
                                           const Vec3& n, double grid_speed, const GasModel& gas) {
     const Vec3& v = q.velocity;

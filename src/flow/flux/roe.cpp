@@ -18,32 +18,40 @@ double fixed_speed(double lambda, double delta) {
     return magnitude >= delta ? magnitude : (lambda * lambda + delta * delta) / (2.0 * delta);
 }
 
-} // namespace
+// The Roe-averaged state of a face and its entropy-fixed wave speeds.
+struct RoeAverage {
+    double rho, H, q2, c, V, l1, l234, l5;
+    Vec3 u;
+};
 
-FlowVector roe_flux(const Primitive& L, const Primitive& R, const Vec3& n, double grid_speed,
-                    const GasModel& gas) {
-    const FlowVector fl = physical_flux(L, n, grid_speed, gas);
-    const FlowVector fr = physical_flux(R, n, grid_speed, gas);
+RoeAverage roe_average(const Primitive& L, const Primitive& R, const Vec3& n, double grid_speed,
+                       const GasModel& gas) {
     const double sl = std::sqrt(L.density), sr = std::sqrt(R.density);
     const double wl = sl / (sl + sr), wr = sr / (sl + sr);
-    const double rho = sl * sr;
-    const Vec3 u = L.velocity * wl + R.velocity * wr;
-    const double H = total_enthalpy(L, gas) * wl + total_enthalpy(R, gas) * wr;
-    const double q2 = dot(u, u);
-    const double c = std::sqrt(std::max((gas.gamma - 1.0) * (H - 0.5 * q2), 1e-300));
-    const double V = dot(u, n);
-    const double Vr = V - grid_speed;
-    const double dp = R.pressure - L.pressure, drho = R.density - L.density;
-    const Vec3 du = R.velocity - L.velocity;
-    const double dV = dot(du, n);
-    const double delta = entropy_fix * (std::abs(Vr) + c);
-    const double l1 = fixed_speed(Vr - c, delta), l234 = fixed_speed(Vr, delta),
-                 l5 = fixed_speed(Vr + c, delta);
+    RoeAverage a;
+    a.rho = sl * sr;
+    a.u = L.velocity * wl + R.velocity * wr;
+    a.H = total_enthalpy(L, gas) * wl + total_enthalpy(R, gas) * wr;
+    a.q2 = dot(a.u, a.u);
+    a.c = std::sqrt(std::max((gas.gamma - 1.0) * (a.H - 0.5 * a.q2), 1e-300));
+    a.V = dot(a.u, n);
+    const double Vr = a.V - grid_speed;
+    const double delta = entropy_fix * (std::abs(Vr) + a.c);
+    a.l1 = fixed_speed(Vr - a.c, delta), a.l234 = fixed_speed(Vr, delta),
+    a.l5 = fixed_speed(Vr + a.c, delta);
+    return a;
+}
 
-    const double a1 = l1 * (dp - rho * c * dV) / (2.0 * c * c);
-    const double a5 = l5 * (dp + rho * c * dV) / (2.0 * c * c);
-    const double a2 = l234 * (drho - dp / (c * c));
-    const double a3 = l234 * rho;
+// |A| (U_R - U_L) at the averaged state, from the primitive differences.
+FlowVector roe_dissipation(const RoeAverage& a, const Vec3& n, double drho, const Vec3& du,
+                           double dp) {
+    const double rho = a.rho, c = a.c, V = a.V, H = a.H, q2 = a.q2;
+    const Vec3& u = a.u;
+    const double dV = dot(du, n);
+    const double a1 = a.l1 * (dp - rho * c * dV) / (2.0 * c * c);
+    const double a5 = a.l5 * (dp + rho * c * dV) / (2.0 * c * c);
+    const double a2 = a.l234 * (drho - dp / (c * c));
+    const double a3 = a.l234 * rho;
     const Vec3 tangential = du - n * dV;
     FlowVector dissipation;
     dissipation[0] = a1 + a2 + a5;
@@ -51,10 +59,39 @@ FlowVector roe_flux(const Primitive& L, const Primitive& R, const Vec3& n, doubl
     dissipation[1] = momentum.x, dissipation[2] = momentum.y, dissipation[3] = momentum.z;
     dissipation[4] =
         a1 * (H - c * V) + a2 * 0.5 * q2 + a3 * (dot(u, du) - V * dV) + a5 * (H + c * V);
+    return dissipation;
+}
+
+} // namespace
+
+FlowVector roe_flux(const Primitive& L, const Primitive& R, const Vec3& n, double grid_speed,
+                    const GasModel& gas) {
+    const FlowVector fl = physical_flux(L, n, grid_speed, gas);
+    const FlowVector fr = physical_flux(R, n, grid_speed, gas);
+    const RoeAverage average = roe_average(L, R, n, grid_speed, gas);
+    const FlowVector dissipation = roe_dissipation(
+        average, n, R.density - L.density, R.velocity - L.velocity, R.pressure - L.pressure);
     FlowVector flux;
     for (int k = 0; k < flow_variables; ++k)
         flux[k] = 0.5 * (fl[k] + fr[k] - dissipation[k]);
     return flux;
+}
+
+void roe_flux_primitive_derivatives(const Primitive& L, const Primitive& R, const Vec3& n,
+                                    double grid_speed, const GasModel& gas, FlowVector* left,
+                                    FlowVector* right) {
+    physical_flux_primitive_derivatives(L, n, grid_speed, gas, left);
+    physical_flux_primitive_derivatives(R, n, grid_speed, gas, right);
+    const RoeAverage average = roe_average(L, R, n, grid_speed, gas);
+    for (int k = 0; k < flow_variables; ++k) {
+        const Vec3 du{k == 1 ? 1.0 : 0.0, k == 2 ? 1.0 : 0.0, k == 3 ? 1.0 : 0.0};
+        const FlowVector column =
+            roe_dissipation(average, n, k == 0 ? 1.0 : 0.0, du, k == 4 ? 1.0 : 0.0);
+        for (int r = 0; r < flow_variables; ++r) {
+            left[k][r] = 0.5 * (left[k][r] + column[r]);
+            right[k][r] = 0.5 * (right[k][r] - column[r]);
+        }
+    }
 }
 
 } // namespace spinflex
