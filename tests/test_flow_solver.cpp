@@ -935,22 +935,38 @@ KeptJacobianRun run_kept_jacobian(FlowSolver& solver, CflControl& cfl, int max_i
 }
 } // namespace
 
+namespace {
+// The wedge's hybrid run to 10 orders with each of two settings; empty if one did not
+// converge (the caller asserts the size).
+std::vector<KeptJacobianRun> converged_pair(DistributedMesh& distributed, const FlowSettings& first,
+                                            const FlowSettings& second) {
+    std::vector<KeptJacobianRun> runs;
+    for (const FlowSettings* settings : {&first, &second}) {
+        FlowSolver solver(world(), distributed, *settings);
+        CflControl cfl(kept_jacobian_cfl());
+        runs.push_back(run_kept_jacobian(solver, cfl, 3000));
+        if (!runs.back().converged) return {};
+    }
+    return runs;
+}
+
+double states_difference(const DistributedMesh& distributed,
+                         const std::vector<KeptJacobianRun>& runs) {
+    const GasModel gas;
+    return largest_scaled_difference(distributed, wedge_settings(gas), runs[0].state,
+                                     runs[1].state);
+}
+} // namespace
+
 TEST(FlowSolver, ASteadyJacobianKeptForSeveralNewtonIterationsChangesThePathOnly) {
     // The residual is the current second-order one whatever the operator's age, so the
     // converged states differ by the remaining residual (1e-10) times the conditioning, as
     // the hybrid's against LU-SGS above; the kept factors must save builds.
     DistributedMesh distributed = distribute_mesh(world(), test::mesh("wedge.msh"));
-    std::vector<KeptJacobianRun> runs;
-    for (const int refresh : {1, 5}) {
-        const FlowSettings settings = kept_jacobian_settings(refresh);
-        FlowSolver solver(world(), distributed, settings);
-        CflControl cfl(kept_jacobian_cfl());
-        runs.push_back(run_kept_jacobian(solver, cfl, 3000));
-        ASSERT_TRUE(runs.back().converged) << refresh;
-    }
-    const GasModel gas;
-    const double difference =
-        largest_scaled_difference(distributed, wedge_settings(gas), runs[0].state, runs[1].state);
+    const std::vector<KeptJacobianRun> runs =
+        converged_pair(distributed, kept_jacobian_settings(1), kept_jacobian_settings(5));
+    ASSERT_EQ(runs.size(), 2u);
+    const double difference = states_difference(distributed, runs);
     if (world().is_root())
         std::printf("[ info ] wedge to 10 orders by the first-order operator: Jacobian built at "
                     "every Newton iteration %d iterations, %lld builds; kept up to 5 iterations "
@@ -967,19 +983,13 @@ TEST(FlowSolver, TheFrozenDissipationRoeJacobianChangesThePathOnly) {
     // one, so the converged states agree to the remaining residual (as the kept Jacobian's
     // above); the blocks differ, so the iterations may.
     DistributedMesh distributed = distribute_mesh(world(), test::mesh("wedge.msh"));
-    std::vector<KeptJacobianRun> runs;
-    for (const bool frozen_dissipation : {false, true}) {
-        FlowSettings settings = kept_jacobian_settings(1);
-        ASSERT_EQ(settings.flux, "roe");
-        settings.frozen_dissipation_jacobian = frozen_dissipation;
-        FlowSolver solver(world(), distributed, settings);
-        CflControl cfl(kept_jacobian_cfl());
-        runs.push_back(run_kept_jacobian(solver, cfl, 3000));
-        ASSERT_TRUE(runs.back().converged) << frozen_dissipation;
-    }
-    const GasModel gas;
-    const double difference =
-        largest_scaled_difference(distributed, wedge_settings(gas), runs[0].state, runs[1].state);
+    FlowSettings frozen = kept_jacobian_settings(1);
+    ASSERT_EQ(frozen.flux, "roe");
+    frozen.frozen_dissipation_jacobian = true;
+    const std::vector<KeptJacobianRun> runs =
+        converged_pair(distributed, kept_jacobian_settings(1), frozen);
+    ASSERT_EQ(runs.size(), 2u);
+    const double difference = states_difference(distributed, runs);
     if (world().is_root())
         std::printf("[ info ] wedge to 10 orders by the first-order operator: finite-difference "
                     "blocks %d iterations, frozen-dissipation Roe blocks %d; states differ by "
