@@ -920,9 +920,10 @@ check "gives the same CN and Cm_y (1e-5) on 1 and 2 ranks" same_final_coefficien
   "$work/wing_1/transonic_wing_steady_coarse_history.h5" "$work/wing_2/transonic_wing_steady_coarse_history.h5" cz,cmy 1e-5
 # The limiter frozen on a stall (freeze_limiter_after_stall_iterations): the same wing with
 # the freeze's drop set out of reach (4 orders) and a stall of 5 iterations freezes it at
-# iteration 37 when written, converges, and to the case file's forces (the refreezes end at
-# the live limiter's answer either way); a restart inside the stall's count (at 34)
-# continues bit for bit; the key without the freeze it brings forward is refused.
+# iteration 31 when written (37 with the finite-difference flux blocks), converges, and to
+# the case file's forces (the refreezes end at the live limiter's answer either way); a
+# restart inside the stall's count (at 29) continues bit for bit; the key without the
+# freeze it brings forward is refused.
 stall_case() { # name max_iterations [restart]
   sed -e "/^  freeze_limiter_after_stall_iterations: /d" \
       -e "s|^  freeze_limiter_after_orders: .*|  freeze_limiter_after_orders: 4\n  freeze_limiter_after_stall_iterations: 5|" \
@@ -934,8 +935,8 @@ check "the lambda-shock wing, its limiter frozen on a stall" "${mpirun[@]}" -np 
 check_output "says so" "$work/out.txt" "the limiter froze after 5 iterations without a new low of the second-order residual, .* orders below its first (freeze_limiter_after_stall_iterations)"
 check "to the case file's CN and Cm_y (1e-5)" same_final_coefficients \
   "$work/wing_2/transonic_wing_steady_coarse_history.h5" "$work/wing_stall/transonic_wing_steady_coarse_history.h5" cz,cmy 1e-5
-stall_case wing_stall_first 34
-check "the same to iteration 34" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wing_stall_first.yaml"
+stall_case wing_stall_first 29
+check "the same to iteration 29" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wing_stall_first.yaml"
 check "its checkpoint keeps the stall's count" bash -c "h5dump -a /limiter_stall_iterations '$work/wing_stall_first/transonic_wing_steady_coarse_checkpoint.h5' | grep -q '(0): [1-4]\$'"
 stall_case wing_stall_second 300 "$work/wing_stall_first/transonic_wing_steady_coarse_checkpoint.h5"
 check "and restarted there" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wing_stall_second.yaml" --require-convergence
@@ -944,6 +945,13 @@ check "the restart continues bit for bit" h5diff "$work/wing_stall/transonic_win
 sed -e "/^  freeze_limiter_after_orders: /d" -e "/^  limiter_refreeze/d" "$work/wing_stall.yaml" > "$work/bad_stall.yaml"
 check "a stall freeze without freeze_limiter_after_orders is refused" expect_exit 1 "$spinflex" run "$work/bad_stall.yaml"
 check_output "saying what it needs" "$work/err.txt" "'numerics.freeze_limiter_after_stall_iterations': brings the freeze forward: it needs freeze_limiter_after_orders"
+# The Roe flux's frozen-dissipation Jacobian (numerics.preconditioner_flux_jacobian) is
+# refused with another flux, naming the key and what it needs.
+sed -e "/^  preconditioner_flux_jacobian: /d" -e "s|^  flux: roe|  flux: ausm_plus|" \
+    -e "s|^  preconditioner: block_ilu|  preconditioner: block_ilu\n  preconditioner_flux_jacobian: frozen_dissipation|" \
+    "$work/wing_2.yaml" > "$work/bad_flux_jacobian.yaml"
+check "the frozen-dissipation Jacobian with AUSM+ is refused" expect_exit 1 "$spinflex" run "$work/bad_flux_jacobian.yaml"
+check_output "naming the key and what it needs" "$work/err.txt" "preconditioner_flux_jacobian.*it needs flux roe"
 
 # The converged steady missile (coarse, 6 orders, the shipped case's numerics) on 1 and 2
 # ranks: CN and CX to 1e-5 (issue 13). Frozen once at 2.5 orders, where the limiter

@@ -3,7 +3,9 @@
 # upper surface that moves while the iterations run. Not a validation case (no data):
 # what is checked is that the solver either converges to a physical flow or stops
 # saying why, never reporting forces of a state with vacuum or absurd Mach cells.
-# Same free-stream density and temperature as the flutter point.
+# Same free-stream density and temperature as the flutter point. Session 26: the Roe
+# blocks analytically (preconditioner_flux_jacobian): 64 iterations, 8.74 / 8.85 s against
+# 63, 9.84 / 10.04 s side by side (0.88), the same forces to 1e-6.
 case: agard445_alpha3_m096_coarse
 mesh:
   file: mesh/agard445_coarse.msh
@@ -31,6 +33,7 @@ numerics:
   krylov_tolerance: 0.05
   krylov_operator: first_order    # 72 steps, 18-20 s on 2 ranks; matrix-free 54, 24.5 s
   preconditioner: block_ilu
+  preconditioner_flux_jacobian: frozen_dissipation   # Roe's blocks analytically, |A| frozen (docs/performance.md, session 26)
   # the factors kept up to 10 steps once the ramp has ended, while the residual falls:
   # 73 iterations in 11.78 s instead of 74 in 14.03 s on 2 ranks, the forces the same to 5e-8
   # (session 23, docs/performance.md)

@@ -9,7 +9,10 @@
 # scripts/bench-steady-wings.sh, 2 ranks): 6 orders in 38 iterations, 5.2-5.8 s, CL 0.28935
 # (1 / 3 ranks: CN within 2e-8 / 1.6e-6); LU-SGS alone stalls near 2.4 orders (1500
 # iterations, 36 s, CL 2.7 % low). Mesh: scripts/mesh.sh transonic_wing coarse (73 360 tets).
-# The medium mesh: steady_medium.yaml, the same numerics (there the stall freezes the limiter).
+# Session 26: the Roe blocks analytically (preconditioner_flux_jacobian): 41 iterations,
+# 5.34 / 5.37 s against 38, 5.85 / 5.77 s side by side, the same forces to 1e-6.
+# The medium mesh: steady_medium.yaml, the same numerics (there the stall freezes the limiter)
+# but the finite-difference blocks (the analytic ones: 75 iterations, no faster there).
 case: transonic_wing_steady_coarse
 mesh:
   file: mesh/transonic_wing_coarse.msh
@@ -37,6 +40,7 @@ numerics:
   krylov_tolerance: 0.05
   krylov_operator: first_order
   preconditioner: block_ilu
+  preconditioner_flux_jacobian: frozen_dissipation   # Roe's blocks analytically, |A| frozen (docs/performance.md, session 26)
   preconditioner_refresh_iterations: 10
 boundaries:
   wall: slip_wall

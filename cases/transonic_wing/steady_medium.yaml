@@ -1,6 +1,8 @@
 # The lambda-shock stress wing on the medium mesh (scripts/mesh.sh transonic_wing medium:
 # 315 952 tets, about the size of issue 12's held-out wing, 332 k): the coarse case file
-# (steady_coarse.yaml, whose header says what the case is), the same numerics.
+# (steady_coarse.yaml, whose header says what the case is), the same numerics but the
+# flux blocks by finite differences: preconditioner_flux_jacobian: frozen_dissipation took
+# 75 iterations instead of 71 here, 45.0-48.5 s against 45.8-48.2 s side by side (session 26).
 case: transonic_wing_steady_medium
 mesh:
   file: mesh/transonic_wing_medium.msh
