@@ -2,7 +2,8 @@
 // all waves: |lambda| is replaced by (lambda^2 + delta^2) / (2 delta) when below
 // delta = entropy_fix * (|V_r| + c) of the Roe-averaged state. The wave speeds are
 // relative to the moving face; the eigenvectors are those of the absolute state, which
-// makes the flux Galilean invariant with the grid.
+// makes the flux Galilean invariant with the grid. Also its derivatives with the Roe
+// average's |A| held fixed (the block preconditioner's frozen_dissipation_jacobian).
 #include "flow/flux/flux.hpp"
 
 #include <algorithm>
@@ -77,6 +78,9 @@ FlowVector roe_flux(const Primitive& L, const Primitive& R, const Vec3& n, doubl
     return flux;
 }
 
+// F = (f(L) + f(R) - D) / 2 with D = |A| (q_R - q_L) linear in the primitive differences
+// once the average is held: d F / d q_L = (f'(L) + |A|) / 2, d F / d q_R = (f'(R) - |A|) / 2,
+// the columns of |A| being D of unit differences.
 void roe_flux_primitive_derivatives(const Primitive& L, const Primitive& R, const Vec3& n,
                                     double grid_speed, const GasModel& gas, FlowVector* left,
                                     FlowVector* right) {
