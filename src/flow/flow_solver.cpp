@@ -268,14 +268,15 @@ ResidualReport FlowSolver::measure() {
     return report;
 }
 
-// The residual of the current state: halo states, primitives, boundary states, limited
-// gradients (frozen limiter if so set), spatial and unsteady terms.
+// What every use of the state needs first: its halo cells, primitives and boundary ghosts.
 void FlowSolver::derive_from_state() {
     exchange_state();
     compute_primitives();
     compute_boundary_ghosts();
 }
 
+// The residual of the current state: halo states, primitives, boundary states, limited
+// gradients (frozen limiter if so set), spatial and unsteady terms.
 void FlowSolver::spatial_residual(bool second_order) {
     derive_from_state();
     second_order_ = second_order;

@@ -145,7 +145,7 @@ struct FlowSettings {
     // Block preconditioners with the Roe flux: each face's blocks from Roe's flux with the
     // dissipation matrix |A| of the Roe average held fixed, analytically (true), or by
     // finite differences of the whole flux, 11 fluxes per face (false). Exact where the two
-    // states agree; on the Roe wings 0.86-0.96 of the steady time (docs/performance.md,
+    // states agree; on the steady Roe wings 0.86-1.0 of the time (docs/performance.md,
     // session 26).
     bool frozen_dissipation_jacobian = false;
     // Block preconditioners of second-order residuals: each face's flux Jacobian at the
