@@ -915,6 +915,7 @@ for n in 1 2; do
       "$here/cases/transonic_wing/steady_coarse.yaml" > "$work/wing_$n.yaml"
   check "the lambda-shock wing on $n rank(s)" "${mpirun[@]}" -np $n "$spinflex" run "$work/wing_$n.yaml" --require-convergence
   check_output "converges 6 orders within 60 iterations" "$work/out.txt" "converged after [1-5][0-9] iterations: residual fell 6"
+  check_output "its frozen phase accelerated (anderson_depth)" "$work/out.txt" "Anderson acceleration (depth 3) combined [1-9][0-9]* of the frozen phase's iterations"
 done
 check "gives the same CN and Cm_y (1e-5) on 1 and 2 ranks" same_final_coefficients \
   "$work/wing_1/transonic_wing_steady_coarse_history.h5" "$work/wing_2/transonic_wing_steady_coarse_history.h5" cz,cmy 1e-5
@@ -952,6 +953,23 @@ sed -e "/^  preconditioner_flux_jacobian: /d" -e "s|^  flux: roe|  flux: ausm_pl
     "$work/wing_2.yaml" > "$work/bad_flux_jacobian.yaml"
 check "the frozen-dissipation Jacobian with AUSM+ is refused" expect_exit 1 "$spinflex" run "$work/bad_flux_jacobian.yaml"
 check_output "naming the key and what it needs" "$work/err.txt" "preconditioner_flux_jacobian.*it needs flux roe"
+# Anderson acceleration (numerics.anderson_depth): its history is checkpointed, so a restart
+# inside the accelerated phase (at iteration 30; the limiter froze at 21) continues bit for
+# bit; with LU-SGS alone the key is refused.
+sed -e "s|max_iterations: 300|max_iterations: 30|" -e "s|directory: .*|directory: $work/wing_aa_first|" \
+    "$work/wing_2.yaml" > "$work/wing_aa_first.yaml"
+check "the lambda-shock wing to iteration 30" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wing_aa_first.yaml"
+check "its checkpoint holds the Anderson history" bash -c \
+  "h5ls '$work/wing_aa_first/transonic_wing_steady_coarse_checkpoint.h5/fields' | grep -q anderson_history"
+sed -e "s|directory: .*|directory: $work/wing_aa_second|" "$work/wing_2.yaml" > "$work/wing_aa_second.yaml"
+printf 'restart:\n  file: %s\n' "$work/wing_aa_first/transonic_wing_steady_coarse_checkpoint.h5" >> "$work/wing_aa_second.yaml"
+check "and restarted there" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wing_aa_second.yaml" --require-convergence
+check "the restart continues bit for bit" h5diff "$work/wing_2/transonic_wing_steady_coarse_checkpoint.h5" \
+  "$work/wing_aa_second/transonic_wing_steady_coarse_checkpoint.h5" /fields/state /fields/state
+sed -e "s|^  pseudo_time_solver: .*|  pseudo_time_solver: lu_sgs|" -e "/^  krylov_operator: /d" \
+    -e "/^  preconditioner/d" "$work/wing_2.yaml" > "$work/bad_anderson.yaml"
+check "Anderson acceleration of LU-SGS alone is refused" expect_exit 1 "$spinflex" run "$work/bad_anderson.yaml"
+check_output "naming the key and what it needs" "$work/err.txt" "anderson_depth.*it needs pseudo_time_solver newton_krylov or lu_sgs_then_newton_krylov"
 
 # The converged steady missile (coarse, 6 orders, the shipped case's numerics) on 1 and 2
 # ranks: CN and CX to 1e-5 (issue 13). Frozen once at 2.5 orders, where the limiter

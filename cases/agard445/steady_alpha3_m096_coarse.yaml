@@ -38,6 +38,9 @@ numerics:
   # 73 iterations in 11.78 s instead of 74 in 14.03 s on 2 ranks, the forces the same to 5e-8
   # (session 23, docs/performance.md)
   preconditioner_refresh_iterations: 10
+  # the frozen phase accelerated (Anderson, 3 iterations kept): 44 iterations, 6.40 / 6.48 s
+  # against 64, 8.49 / 8.62 s side by side, the same forces to 1e-6 (session 27)
+  anderson_depth: 3
 boundaries:
   wall: slip_wall
   symmetry: symmetry

@@ -42,6 +42,9 @@ numerics:
   preconditioner: block_ilu
   preconditioner_flux_jacobian: frozen_dissipation   # Roe's blocks analytically, |A| frozen (docs/performance.md, session 26)
   preconditioner_refresh_iterations: 10
+  # the frozen phase accelerated (Anderson, 3 iterations kept): 37 iterations, 4.70 / 4.74 s
+  # against 41, 5.13 / 5.13 s side by side, the same forces to 1e-6 (session 27)
+  anderson_depth: 3
 boundaries:
   wall: slip_wall
   symmetry: symmetry

@@ -33,6 +33,10 @@ numerics:
   krylov_operator: first_order
   preconditioner: block_ilu
   preconditioner_refresh_iterations: 10
+  # the frozen phase accelerated (Anderson, 3 iterations kept, the state and the limiter):
+  # 58 iterations, 35.1 / 36.2 s against 71, 44.2 / 45.6 s side by side, CL the same to
+  # 1e-6 (session 27, docs/performance.md)
+  anderson_depth: 3
 boundaries:
   wall: slip_wall
   symmetry: symmetry

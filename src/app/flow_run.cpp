@@ -53,6 +53,64 @@ ComponentStates preconditioner_component(const FlowSolver::KeptPreconditioner& k
     return {{"flow_preconditioner", state}};
 }
 
+// The Anderson history (numerics.anderson_depth) for a checkpoint: its vectors as one cell
+// field (per owned cell, vector after vector: 5 state values, then 5 limiter values when
+// the limiter is accelerated too) and, as the component "flow_anderson", the depth, the
+// vector count, that layout and the Gram matrix.
+struct AccelerationRecord {
+    std::vector<double> field;
+    int components = 0;
+    ComponentState state;
+};
+
+AccelerationRecord acceleration_record(const FlowSolver& solver) {
+    const AndersonHistory history = solver.acceleration_history();
+    AccelerationRecord record;
+    if (history.vectors.empty()) return record;
+    const std::size_t owned = std::size_t(solver.mesh().owned_cell_count);
+    const bool limiter = solver.acceleration_with_limiter();
+    const std::size_t per_vector = limiter ? 10 : 5, count = history.vectors.size();
+    record.components = int(per_vector * count);
+    record.field.resize(owned * per_vector * count);
+    for (std::size_t i = 0; i < owned; ++i)
+        for (std::size_t v = 0; v < count; ++v) {
+            double* cell = &record.field[(i * count + v) * per_vector];
+            for (std::size_t k = 0; k < 5; ++k) {
+                cell[k] = history.vectors[v][5 * i + k];
+                if (limiter) cell[5 + k] = history.vectors[v][5 * owned + 5 * i + k];
+            }
+        }
+    record.state.put("depth", {double(solver.settings().anderson_depth)});
+    record.state.put("vectors", {double(count)});
+    record.state.put("with_limiter", {limiter ? 1.0 : 0.0});
+    record.state.put("gram", history.gram);
+    return record;
+}
+
+// The history back from a checkpoint's field (local cells, owned first) and component.
+AndersonHistory acceleration_history(const std::vector<double>& field, std::size_t owned,
+                                     const ComponentState& state, bool& limiter) {
+    const std::string component = "flow_anderson";
+    limiter = state.scalar(component, "with_limiter") != 0.0;
+    const std::size_t count = std::size_t(state.scalar(component, "vectors"));
+    const std::size_t per_vector = limiter ? 10 : 5;
+    if (count < 2 || field.size() < owned * per_vector * count)
+        throw CollectiveError("checkpoint: the anderson_history field does not hold the " +
+                              std::to_string(count) + " vectors its component names");
+    AndersonHistory history;
+    history.gram = state.get(component, "gram");
+    history.vectors.assign(count, std::vector<double>(owned * (limiter ? 10 : 5)));
+    for (std::size_t i = 0; i < owned; ++i)
+        for (std::size_t v = 0; v < count; ++v) {
+            const double* cell = &field[(i * count + v) * per_vector];
+            for (std::size_t k = 0; k < 5; ++k) {
+                history.vectors[v][5 * i + k] = cell[k];
+                if (limiter) history.vectors[v][5 * owned + 5 * i + k] = cell[5 + k];
+            }
+        }
+    return history;
+}
+
 // A steady flow run: the solver with its output paths, log, history, checkpoints and
 // restart.
 class FlowRun {
@@ -101,12 +159,20 @@ class FlowRun {
     int run_steady();
     bool refreeze_limiter(long long iteration);
     void refreeze_after_iteration();
+    void accelerate(bool frozen_newton, const std::vector<double>& started_from,
+                    const std::vector<double>& limiter_started_from);
     int stop_early(const std::string& reason, long long completed);
     FileWriteReport write_checkpoint_now(long long step) {
         const FlowSolver::KeptPreconditioner kept = solver_.kept_preconditioner();
-        return write_checkpoint(world_, mesh_, checkpoint_path_, checkpoint_fields(solver_, kept),
-                                checkpoint_info(step, 0.0), paths_.provenance,
-                                preconditioner_component(kept));
+        std::vector<CellField> fields = checkpoint_fields(solver_, kept);
+        ComponentStates components = preconditioner_component(kept);
+        const AccelerationRecord acceleration = acceleration_record(solver_);
+        if (!acceleration.field.empty()) {
+            fields.push_back({"anderson_history", acceleration.field, acceleration.components});
+            components["flow_anderson"] = acceleration.state;
+        }
+        return write_checkpoint(world_, mesh_, checkpoint_path_, fields, checkpoint_info(step, 0.0),
+                                paths_.provenance, components);
     }
 
     const Communicator& world_;
@@ -116,7 +182,8 @@ class FlowRun {
     FlowSolver solver_;
     int refreezes_ = 0;
     long long iteration_checks_ = 0, iteration_refreezes_ = 0; // refreeze_after_iteration
-    long long newton_iterations_ = 0; // of this run (a restart counts its own)
+    long long newton_iterations_ = 0;      // of this run (a restart counts its own)
+    long long accelerated_iterations_ = 0; // of this run: states Anderson replaced
     CflControl cfl_;
     double last_cfl_ = 0.0; // the CFL number of the last iteration
     // The Newton-Krylov iterations' GMRES solves since the last progress line: their number,
@@ -142,9 +209,9 @@ class FlowRun {
 void FlowRun::restart() {
     const std::string& path = paths_.restart_file;
     CheckpointInfo info;
-    auto fields =
-        read_checkpoint(world_, mesh_, path, {"state", "limiter?", "preconditioner_state?"}, info,
-                        paths_.provenance.mesh_fingerprint);
+    auto fields = read_checkpoint(
+        world_, mesh_, path, {"state", "limiter?", "preconditioner_state?", "anderson_history?"},
+        info, paths_.provenance.mesh_fingerprint);
     if (info.time != 0.0)
         throw CollectiveError(path + ": a checkpoint of an unsteady run cannot start a steady one");
     std::vector<double>& state = solver_.state();
@@ -165,9 +232,26 @@ void FlowRun::restart() {
     solver_.set_limiter_stall(info.limiter_stall_least, int(info.limiter_stall_iterations));
     cfl_.restore(info.cfl, info.cfl_last_residual, info.cfl_last_second_order,
                  int(info.cfl_level_iterations));
+    const ComponentStates components = read_checkpoint_components(path);
+    if (fields.count("anderson_history") && case_.flow.anderson_depth > 0) {
+        const auto found = components.find("flow_anderson");
+        if (found == components.end())
+            throw CollectiveError(path + ": an anderson_history field without its "
+                                         "/components/flow_anderson (a damaged checkpoint)");
+        const int depth = int(found->second.scalar("flow_anderson", "depth"));
+        if (depth == case_.flow.anderson_depth) {
+            bool limiter = false;
+            AndersonHistory history = acceleration_history(fields.at("anderson_history"),
+                                                           std::size_t(mesh_.mesh.owned_cell_count),
+                                                           found->second, limiter);
+            solver_.restore_acceleration(std::move(history), limiter);
+        } else
+            log("[%8.2f s] %s: its Anderson history of depth %d is not kept (anderson_depth %d "
+                "here): the acceleration starts afresh\n",
+                elapsed(), path.c_str(), depth, case_.flow.anderson_depth);
+    }
     if (fields.count("preconditioner_state") && case_.flow.preconditioner_refresh_iterations > 1) {
         // The factors a straight run would use in its next iteration, built again.
-        const ComponentStates components = read_checkpoint_components(path);
         const auto found = components.find("flow_preconditioner");
         if (found == components.end())
             throw CollectiveError(path + ": a preconditioner_state field without its "
@@ -288,6 +372,22 @@ void FlowRun::refreeze_after_iteration() {
         ++iteration_refreezes_;
 }
 
+// numerics.anderson_depth: the Newton-Krylov iterations of the frozen second-order problem
+// at the CFL number's final value (the ramp's end, or the adaptive maximum), each
+// accelerated with the ones before it (Anderson). Another CFL number is another map: the
+// history is forgotten there (on the coarse missile, whose adaptive CFL is cut after a
+// rise, accelerating below the maximum took 308 iterations instead of 293; at it, 288).
+void FlowRun::accelerate(bool frozen_newton, const std::vector<double>& started_from,
+                         const std::vector<double>& limiter_started_from) {
+    if (case_.flow.anderson_depth <= 0) return;
+    const CflSettings& cfl = case_.time.steady_cfl;
+    if (!frozen_newton || last_cfl_ != (cfl.adaptive ? cfl.maximum : cfl.ramp_end)) {
+        solver_.reset_acceleration();
+        return;
+    }
+    accelerated_iterations_ += solver_.accelerate(started_from, limiter_started_from);
+}
+
 void FlowRun::report_fallbacks() const {
     if (solver_.krylov_fallbacks() > 0)
         log("[%8.2f s] note: %lld Newton-Krylov iterations gave a non-finite step and fell "
@@ -322,10 +422,11 @@ int FlowRun::run_steady() {
     bool refrozen = false; // the limiter moved after the last converged iteration
     for (long long iteration = first; iteration < last_iteration; ++iteration) {
         last_good = std::as_const(solver_).state();
+        bool newton = false, frozen_before = false;
         try {
-            const bool newton = solver_.newton_krylov_now();
+            newton = solver_.newton_krylov_now();
             last_cfl_ = cfl_.current(iteration, newton);
-            const bool frozen_before = solver_.limiter_frozen();
+            frozen_before = solver_.limiter_frozen();
             residual = solver_.iterate(last_cfl_, target);
             if (!frozen_before && solver_.limiter_frozen()) log_freeze(iteration, residual);
             newton_iterations_ += newton && !residual.converged;
@@ -382,7 +483,17 @@ int FlowRun::run_steady() {
                 c.cy, c.cz, c.cmy, w.cl, w.cd, last_cfl_, linear_solves_text().c_str(),
                 per_iteration, per_iteration * double(last_iteration - iteration));
         }
-        if (!done) refreeze_after_iteration();
+        if (!done) {
+            // The limiter refrozen after every iteration moves with the state: accelerated
+            // with it.
+            const bool moving_limiter = case_.flow.anderson_depth > 0 &&
+                                        case_.flow.limiter_refreeze_every_iteration &&
+                                        solver_.limiter_frozen();
+            const std::vector<double> limiter_before =
+                moving_limiter ? solver_.limiter_factors() : std::vector<double>{};
+            refreeze_after_iteration();
+            accelerate(newton && frozen_before && residual.second_order, last_good, limiter_before);
+        }
         // After the refreeze: a restart from this checkpoint continues bit for bit.
         if (paths_.checkpoint_every > 0 && iteration > 0 &&
             iteration % paths_.checkpoint_every == 0)
@@ -431,6 +542,10 @@ int FlowRun::run_steady() {
         log("[%8.2f s] the limiter was checked after %lld unconverged iterations of the frozen "
             "phase and refrozen after %lld of them (limiter_refreeze_every_iteration)\n",
             elapsed(), iteration_checks_, iteration_refreezes_);
+    if (case_.flow.anderson_depth > 0)
+        log("[%8.2f s] Anderson acceleration (depth %d) combined %lld of the frozen phase's "
+            "iterations with the ones before them (anderson_depth)\n",
+            elapsed(), case_.flow.anderson_depth, accelerated_iterations_);
     if (case_.flow.preconditioner_refresh_iterations > 1)
         log("[%8.2f s] the block preconditioner was built %lld times for %lld Newton iterations "
             "(kept up to %d, preconditioner_refresh_iterations)\n",

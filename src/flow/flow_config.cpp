@@ -214,7 +214,8 @@ FlowCase read_flow_case(const ConfigSection& root) {
                              "subiteration_start",
                              "limiter_refreeze_tolerance",
                              "limiter_refreeze_relaxation",
-                             "limiter_refreeze_every_iteration"});
+                             "limiter_refreeze_every_iteration",
+                             "anderson_depth"});
         flow.flux = numerics.text("flux", flow.flux);
         try {
             numerical_flux(flow.flux);
@@ -349,6 +350,11 @@ FlowCase read_flow_case(const ConfigSection& root) {
             numerics.fail("preconditioner_refresh_iterations",
                           "keeps factors that a restart builds again from their cell states: "
                           "it needs preconditioner_states: cells");
+        flow.anderson_depth = numerics.count("anderson_depth", 0, 0, 50);
+        if (flow.anderson_depth > 0 && flow.pseudo_time_solver == PseudoTimeSolver::lu_sgs)
+            numerics.fail("anderson_depth", "accelerates the Newton-Krylov iterations of the "
+                                            "frozen phase: it needs pseudo_time_solver "
+                                            "newton_krylov or lu_sgs_then_newton_krylov");
         if (flow.krylov_first_order_jacobian && flow.preconditioner == "scalar")
             numerics.fail("krylov_operator",
                           "first_order uses the block preconditioner's Jacobian: it needs "
@@ -387,6 +393,9 @@ FlowCase read_flow_case(const ConfigSection& root) {
     if (t.unsteady && flow.limiter_refreeze_tolerance > 0.0)
         time.fail("mode", "numerics.limiter_refreeze_tolerance is for steady runs (the "
                           "sub-iterations keep their step's limiter: limiter_subiterations)");
+    if (t.unsteady && flow.anderson_depth > 0)
+        time.fail("mode", "numerics.anderson_depth is for steady runs (it accelerates the "
+                          "pseudo-time iterations to a steady state)");
     if (t.unsteady && flow.preconditioner_refresh_iterations > 1)
         time.fail("mode", "numerics.preconditioner_refresh_iterations is for steady runs (the "
                           "sub-iterations keep theirs with preconditioner_refresh: physical_step)");

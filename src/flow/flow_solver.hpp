@@ -14,6 +14,7 @@
 #include "flow/bc/boundary_condition.hpp"
 #include "flow/flux/flux.hpp"
 #include "flow/gradients.hpp"
+#include "flow/linear/anderson.hpp"
 #include "flow/linear/gmres.hpp"
 #include "partition/distributed_mesh.hpp"
 
@@ -21,6 +22,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -148,6 +150,10 @@ struct FlowSettings {
     // states agree; on the steady Roe wings 0.86-1.0 of the time (docs/performance.md,
     // session 26).
     bool frozen_dissipation_jacobian = false;
+    // Steady, once the limiter is frozen: Anderson acceleration of the pseudo-time
+    // iterations with this many differences kept (0: none). The run applies it
+    // (app/flow_run.cpp); the fixed point is the same.
+    int anderson_depth = 0;
     // Block preconditioners of second-order residuals: each face's flux Jacobian at the
     // reconstructed face states (true: closer to the second-order Jacobian, the gradients'
     // dependence left out) or at the two cells' states (false: the first-order Jacobian).
@@ -331,6 +337,23 @@ class FlowSolver {
     // `keep_below`, moves the frozen factors `relaxation` of the way to the new ones
     // (else leaves them as they are: the converged state's problem).
     double refreeze_limiter(double relaxation, double keep_below);
+    // Steady, settings.anderson_depth > 0 (flow/anderson_iteration.cpp): the state after
+    // the last iteration replaced by Anderson's combination of it and the earlier
+    // iterations. `started_from`: the state that iteration started from (owned cells
+    // first); `limiter_started_from`: the limiter factors it started from when the limiter
+    // moves with the iterations (then accelerated with the state; empty: the state alone).
+    // An accelerated state that would halve a cell's density or pressure is refused (the
+    // iteration's own is kept and the history forgotten): returns false then. Collective.
+    bool accelerate(const std::vector<double>& started_from,
+                    const std::vector<double>& limiter_started_from);
+    void reset_acceleration() {
+        if (anderson_) anderson_->reset();
+    }
+    // For checkpoints: the acceleration's history (empty: none), per owned cell 5 values of
+    // the state (then 5 of the limiter, with_limiter) in each of its vectors.
+    AndersonHistory acceleration_history() const;
+    bool acceleration_with_limiter() const { return anderson_ && anderson_with_limiter_; }
+    void restore_acceleration(AndersonHistory history, bool with_limiter);
     // Unsteady restart after `step` (>= 1) physical steps of dt: the mesh nodes are at
     // t_n, state() holds U^n and previous_state() U^(n-1); `previous_positions` are the
     // node positions at t_(n-1). Rebuilds V^n, V^(n-1) and the swept volumes of the last
@@ -383,6 +406,7 @@ class FlowSolver {
     void factor_block_ilu(const std::vector<Block5>& diagonal);
     void block_ilu_solve(const std::vector<double>& rhs, std::vector<double>& x);
     void freeze_limiter_for_step();
+    void make_acceleration(bool with_limiter);
     int start_from_extrapolation();
     BoundaryKind boundary_of(Index marker) const;
     double grid_speed(Index face) const;
@@ -421,6 +445,9 @@ class FlowSolver {
         GmresWorkspace krylov;
     } newton_buffers_;
     std::vector<double> lusgs_rhs_, lusgs_delta_; // an LU-SGS iteration's, kept likewise
+    std::unique_ptr<AndersonAcceleration>
+        anderson_;                       // settings.anderson_depth > 0, made at first use
+    bool anderson_with_limiter_ = false; // its vectors hold the limiter too
     std::vector<Index> ilu_offsets_, ilu_columns_, ilu_faces_; // block ILU(0) pattern
     std::vector<float> ilu_values_;                            // and its L, U blocks
     std::vector<Index> ilu_sequence_;       // the cells in the order of elimination

@@ -47,6 +47,13 @@ inline Primitive primitive(const double* u, const GasModel& gas) {
 inline Primitive primitive(const FlowVector& u, const GasModel& gas) {
     return primitive(u.data(), gas);
 }
+// Scales of the conservative unknowns for norms that weigh them alike: the free-stream
+// density, momentum rho (|V| + c) and energy rho (|V| + c)^2 (kg/m^3, kg/(m^2 s), J/m^3).
+inline FlowVector conservative_scales(const Primitive& freestream, const GasModel& gas) {
+    const double rho = freestream.density;
+    const double q = norm(freestream.velocity) + sound_speed(freestream, gas);
+    return {rho, rho * q, rho * q, rho * q, rho * q * q};
+}
 // A primitive state stored as five numbers (rho, u, v, w, p), as the solver keeps them.
 inline Primitive to_primitive(const double* p) {
     return {p[0], {p[1], p[2], p[3]}, p[4]};

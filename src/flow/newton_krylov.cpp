@@ -36,16 +36,6 @@ std::string name(PseudoTimeSolver solver) {
     return "?";
 }
 
-namespace {
-// Scales of the unknowns (dU_k / s_k) and, over the cell volume, of the equations
-// (R_k / (V s_k)): the free-stream density, momentum rho (|V| + c) and energy rho (|V| + c)^2.
-std::array<double, 5> conservative_scales(const Primitive& freestream, const GasModel& gas) {
-    const double rho = freestream.density;
-    const double q = norm(freestream.velocity) + sound_speed(freestream, gas);
-    return {rho, rho * q, rho * q, rho * q, rho * q * q};
-}
-} // namespace
-
 ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below,
                                                  const StopTest& stop_now) {
     const Mesh& mesh = distributed_.mesh;
@@ -66,7 +56,7 @@ ResidualReport FlowSolver::newton_krylov_iterate(double cfl, double stop_below,
     const std::vector<double>& base_state = buffers.base_state;
     const std::vector<double>& base_primitives = buffers.base_primitives;
     const std::vector<double>& base_residual = buffers.base_residual;
-    const std::array<double, 5> scale = conservative_scales(settings_.freestream, settings_.gas);
+    const FlowVector scale = conservative_scales(settings_.freestream, settings_.gas);
     // weight = 1 / (V s_k) scales the equations; volume_scale = V s_k undoes it. The loops
     // of a product multiply (no division, no e % 5): 0.42 instead of 0.81 ms per product
     // on a rank of the coarse missile.
