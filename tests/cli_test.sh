@@ -953,9 +953,14 @@ sed -e "/^  preconditioner_flux_jacobian: /d" -e "s|^  flux: roe|  flux: ausm_pl
     "$work/wing_2.yaml" > "$work/bad_flux_jacobian.yaml"
 check "the frozen-dissipation Jacobian with AUSM+ is refused" expect_exit 1 "$spinflex" run "$work/bad_flux_jacobian.yaml"
 check_output "naming the key and what it needs" "$work/err.txt" "preconditioner_flux_jacobian.*it needs flux roe"
-# Anderson acceleration (numerics.anderson_depth): its history is checkpointed, so a restart
-# inside the accelerated phase (at iteration 30; the limiter froze at 21) continues bit for
-# bit; with LU-SGS alone the key is refused.
+# Anderson acceleration (numerics.anderson_depth): the same fixed point as without it (CN
+# and Cm_y to 1e-5; measured the same to the printed 6 digits); its history is checkpointed,
+# so a restart inside the accelerated phase (at iteration 30; the limiter froze at 21)
+# continues bit for bit; with LU-SGS alone the key is refused.
+sed -e "/^  anderson_depth: /d" -e "s|directory: .*|directory: $work/wing_plain|" "$work/wing_2.yaml" > "$work/wing_plain.yaml"
+check "the lambda-shock wing without Anderson acceleration" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wing_plain.yaml" --require-convergence
+check "converges to the same CN and Cm_y (1e-5)" same_final_coefficients \
+  "$work/wing_2/transonic_wing_steady_coarse_history.h5" "$work/wing_plain/transonic_wing_steady_coarse_history.h5" cz,cmy 1e-5
 sed -e "s|max_iterations: 300|max_iterations: 30|" -e "s|directory: .*|directory: $work/wing_aa_first|" \
     "$work/wing_2.yaml" > "$work/wing_aa_first.yaml"
 check "the lambda-shock wing to iteration 30" "${mpirun[@]}" -np 2 "$spinflex" run "$work/wing_aa_first.yaml"

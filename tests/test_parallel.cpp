@@ -1,9 +1,11 @@
 // Distributed mesh on 1 or 2 ranks: ownership, volumes, halo exchange of cell and
 // node fields, pre-partitioned file round trip, and parallel HDF5 output compared
 // with the serial mesh and with the file a 1-rank run wrote; split_mesh's ghosts against
-// their definition and the faces-only build against the complete one.
+// their definition and the faces-only build against the complete one; Anderson acceleration
+// split over the ranks against one rank.
 #include "core/collective_error.hpp"
 #include "core/error.hpp"
+#include "flow/linear/anderson.hpp"
 #include "io/checkpoint.hpp"
 #include "io/field_writer.hpp"
 #include "io/hdf5_file.hpp"
@@ -446,4 +448,53 @@ TEST(Hdf5File, RowRunsLandAtTheirStartsInAnyPassAndInSerialFiles) {
         file.write_row_runs<std::int64_t>("/topology", expected.size(), starts, offsets, values);
     }
     EXPECT_EQ(Hdf5File(serial, Hdf5Mode::read).read<std::int64_t>("/topology"), expected);
+}
+
+// Anderson acceleration on vectors split over the ranks (its inner products reduced by the
+// communicator) against the same iteration on the whole vector on one rank: a separable
+// affine map x_i -> lambda_i x_i + c_i, slow modes up to 0.95, 12 accelerated steps of
+// depth 3. The two differ only in the order of the sums (bound 1e-12 of the iterate).
+TEST(Anderson, SplitOverTheRanksGivesTheOneRankIteration) {
+    const Communicator& communicator = world();
+    const std::size_t n = 400;
+    std::vector<double> lambda(n), c(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        lambda[i] = 0.95 * std::cos(0.37 * double(i));
+        c[i] = 1.0 + 0.5 * std::sin(1.3 * double(i));
+    }
+    const std::size_t first =
+        n * std::size_t(communicator.rank()) / std::size_t(communicator.size());
+    const std::size_t last =
+        n * std::size_t(communicator.rank() + 1) / std::size_t(communicator.size());
+    auto iterate = [&](std::size_t begin, std::size_t end, const SumOverRanks& sum) {
+        AndersonAcceleration anderson(3, std::vector<double>(end - begin, 2.0), sum);
+        std::vector<double> x(end - begin, 0.0);
+        for (int k = 0; k < 12; ++k) {
+            std::vector<double> next(x.size());
+            for (std::size_t e = 0; e < x.size(); ++e)
+                next[e] = lambda[begin + e] * x[e] + c[begin + e];
+            anderson.accelerate(x, next);
+            x = std::move(next);
+        }
+        return x;
+    };
+    const std::vector<double> split =
+        iterate(first, last, [&](std::span<double> values) { communicator.sum_in_place(values); });
+    const std::vector<double> whole = iterate(0, n, [](std::span<double>) {});
+    double largest = 0.0;
+    for (std::size_t e = 0; e < split.size(); ++e)
+        largest =
+            std::max(largest, std::abs(split[e] - whole[first + e]) / std::abs(whole[first + e]));
+    largest = communicator.max(largest);
+    EXPECT_LT(largest, 1e-12);
+    // The iterates moved toward c / (1 - lambda), faster than 12 plain steps: the test
+    // compares an acceleration at work.
+    double accelerated = 0.0, plain = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double fixed_point = c[i] / (1.0 - lambda[i]);
+        accelerated = std::max(accelerated, std::abs(whole[i] - fixed_point));
+        plain = std::max(plain, std::abs(fixed_point) * std::pow(std::abs(lambda[i]), 12.0));
+    }
+    std::printf("12 steps: largest error %.3g accelerated, %.3g plain\n", accelerated, plain);
+    EXPECT_LT(accelerated, 0.5 * plain);
 }
