@@ -37,6 +37,10 @@ numerics:
   # 54 iterations in 9.85 s instead of 11.4 s on 2 ranks, the forces the same to 5e-8
   # (session 23, docs/performance.md)
   preconditioner_refresh_iterations: 10
+  # the frozen phase accelerated (Anderson, 3 iterations kept): 31 iterations, 6.66 / 6.58 s
+  # against 43, 8.34 / 8.15 s side by side, the same forces to 1e-6; the coarse flutter
+  # search restarted from it gives the same points (V_f* 0.34454; session 27)
+  anderson_depth: 3
 boundaries:
   wall: slip_wall
   symmetry: symmetry

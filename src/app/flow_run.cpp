@@ -376,7 +376,8 @@ void FlowRun::refreeze_after_iteration() {
 // at the CFL number's final value (the ramp's end, or the adaptive maximum), each
 // accelerated with the ones before it (Anderson). Another CFL number is another map: the
 // history is forgotten there (on the coarse missile, whose adaptive CFL is cut after a
-// rise, accelerating below the maximum took 308 iterations instead of 293; at it, 288).
+// rise, accelerating below the maximum took 308 iterations instead of 293; at it, 288;
+// depth 5, docs/performance.md session 27).
 void FlowRun::accelerate(bool frozen_newton, const std::vector<double>& started_from,
                          const std::vector<double>& limiter_started_from) {
     if (case_.flow.anderson_depth <= 0) return;
