@@ -2,7 +2,7 @@
 // it finds the fixed point in n + 1 steps (it is GMRES's minimisation then, Walker & Ni
 // 2011); with a short memory it still beats the plain iteration by far on a slow
 // contraction; a history written out and read back continues bit for bit; the weights
-// enter the least-squares problem.
+// enter the least-squares problem, and a repeated pattern of them is the whole vector's.
 #include "flow/linear/anderson.hpp"
 
 #include <Eigen/Dense>
@@ -138,4 +138,24 @@ TEST(Anderson, TheWeightsEnterTheLeastSquaresProblem) {
     for (std::size_t e = 0; e < n; ++e)
         difference = std::max(difference, std::abs(x[e] - y[e]));
     EXPECT_GT(difference, 1e-6); // the first step is G(0) for both; the later ones differ
+}
+
+TEST(Anderson, AWeightPatternIsRepeatedAlongTheVector) {
+    const AffineMap map(12, 0.9, 9);
+    const std::size_t n = 12;
+    std::vector<double> whole(n);
+    for (std::size_t e = 0; e < n; ++e)
+        whole[e] = e % 3 == 0 ? 5.0 : (e % 3 == 1 ? 0.2 : 1.0);
+    AndersonAcceleration by_pattern(3, {5.0, 0.2, 1.0}, one_rank());
+    AndersonAcceleration by_entry(3, whole, one_rank());
+    std::vector<double> x(n, 0.0), y(n, 0.0);
+    for (int k = 0; k < 6; ++k) {
+        std::vector<double> gx = map(x), gy = map(y);
+        by_pattern.accelerate(x, gx);
+        by_entry.accelerate(y, gy);
+        x = std::move(gx), y = std::move(gy);
+    }
+    EXPECT_EQ(x, y);
+    std::vector<double> odd(n + 1, 0.0), mapped(n + 1, 0.0);
+    EXPECT_THROW(by_pattern.accelerate(odd, mapped), std::exception); // 13 entries, period 3
 }

@@ -468,7 +468,7 @@ TEST(Anderson, SplitOverTheRanksGivesTheOneRankIteration) {
     const std::size_t last =
         n * std::size_t(communicator.rank() + 1) / std::size_t(communicator.size());
     auto iterate = [&](std::size_t begin, std::size_t end, const SumOverRanks& sum) {
-        AndersonAcceleration anderson(3, std::vector<double>(end - begin, 2.0), sum);
+        AndersonAcceleration anderson(3, {2.0}, sum);
         std::vector<double> x(end - begin, 0.0);
         for (int k = 0; k < 12; ++k) {
             std::vector<double> next(x.size());

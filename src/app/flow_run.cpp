@@ -54,9 +54,9 @@ ComponentStates preconditioner_component(const FlowSolver::KeptPreconditioner& k
 }
 
 // The Anderson history (numerics.anderson_depth) for a checkpoint: its vectors as one cell
-// field (per owned cell, vector after vector: 5 state values, then 5 limiter values when
-// the limiter is accelerated too) and, as the component "flow_anderson", the depth, the
-// vector count, that layout and the Gram matrix.
+// field (per owned cell, vector after vector: the cell's 5 state values, then its 5 limiter
+// values when the limiter is accelerated too) and, as the component "flow_anderson", the
+// depth, the vector count, that layout and the Gram matrix.
 struct AccelerationRecord {
     std::vector<double> field;
     int components = 0;
@@ -64,26 +64,24 @@ struct AccelerationRecord {
 };
 
 AccelerationRecord acceleration_record(const FlowSolver& solver) {
-    const AndersonHistory history = solver.acceleration_history();
+    const AndersonAcceleration* anderson = solver.acceleration();
     AccelerationRecord record;
-    if (history.vectors.empty()) return record;
+    if (!anderson || anderson->history_vectors() == 0) return record;
     const std::size_t owned = std::size_t(solver.mesh().owned_cell_count);
     const bool limiter = solver.acceleration_with_limiter();
-    const std::size_t per_vector = limiter ? 10 : 5, count = history.vectors.size();
-    record.components = int(per_vector * count);
-    record.field.resize(owned * per_vector * count);
+    const std::size_t per_cell = limiter ? 10 : 5;
+    const int count = anderson->history_vectors();
+    record.components = int(per_cell) * count;
+    record.field.resize(owned * per_cell * std::size_t(count));
+    double* out = record.field.data();
     for (std::size_t i = 0; i < owned; ++i)
-        for (std::size_t v = 0; v < count; ++v) {
-            double* cell = &record.field[(i * count + v) * per_vector];
-            for (std::size_t k = 0; k < 5; ++k) {
-                cell[k] = history.vectors[v][5 * i + k];
-                if (limiter) cell[5 + k] = history.vectors[v][5 * owned + 5 * i + k];
-            }
-        }
+        for (int v = 0; v < count; ++v)
+            for (std::size_t k = 0; k < per_cell; ++k)
+                *out++ = anderson->history_value(v, per_cell * i + k);
     record.state.put("depth", {double(solver.settings().anderson_depth)});
     record.state.put("vectors", {double(count)});
     record.state.put("with_limiter", {limiter ? 1.0 : 0.0});
-    record.state.put("gram", history.gram);
+    record.state.put("gram", anderson->history_gram());
     return record;
 }
 
@@ -93,21 +91,17 @@ AndersonHistory acceleration_history(const std::vector<double>& field, std::size
     const std::string component = "flow_anderson";
     limiter = state.scalar(component, "with_limiter") != 0.0;
     const std::size_t count = std::size_t(state.scalar(component, "vectors"));
-    const std::size_t per_vector = limiter ? 10 : 5;
-    if (count < 2 || field.size() < owned * per_vector * count)
+    const std::size_t per_cell = limiter ? 10 : 5;
+    if (count < 2 || field.size() < owned * per_cell * count)
         throw CollectiveError("checkpoint: the anderson_history field does not hold the " +
                               std::to_string(count) + " vectors its component names");
     AndersonHistory history;
     history.gram = state.get(component, "gram");
-    history.vectors.assign(count, std::vector<double>(owned * (limiter ? 10 : 5)));
+    history.vectors.assign(count, std::vector<double>(owned * per_cell));
     for (std::size_t i = 0; i < owned; ++i)
-        for (std::size_t v = 0; v < count; ++v) {
-            const double* cell = &field[(i * count + v) * per_vector];
-            for (std::size_t k = 0; k < 5; ++k) {
-                history.vectors[v][5 * i + k] = cell[k];
-                if (limiter) history.vectors[v][5 * owned + 5 * i + k] = cell[5 + k];
-            }
-        }
+        for (std::size_t v = 0; v < count; ++v)
+            std::copy_n(&field[(i * count + v) * per_cell], per_cell,
+                        &history.vectors[v][per_cell * i]);
     return history;
 }
 

@@ -12,11 +12,10 @@
 namespace spinflex {
 
 void FlowSolver::make_acceleration(bool with_limiter) {
-    const std::size_t unknowns = std::size_t(distributed_.mesh.owned_cell_count) * 5;
     const FlowVector scale = conservative_scales(settings_.freestream, settings_.gas);
-    std::vector<double> weight(unknowns * (with_limiter ? 2 : 1), 1.0);
-    for (std::size_t e = 0; e < unknowns; ++e)
-        weight[e] = 1.0 / scale[e % 5];
+    std::vector<double> weight(with_limiter ? 10 : 5, 1.0); // a cell's entries
+    for (std::size_t k = 0; k < 5; ++k)
+        weight[k] = 1.0 / scale[k];
     anderson_ = std::make_unique<AndersonAcceleration>(
         settings_.anderson_depth, std::move(weight),
         [this](std::span<double> values) { communicator_.sum_in_place(values); });
@@ -26,22 +25,27 @@ void FlowSolver::make_acceleration(bool with_limiter) {
 bool FlowSolver::accelerate(const std::vector<double>& started_from,
                             const std::vector<double>& limiter_started_from) {
     const std::size_t owned = std::size_t(distributed_.mesh.owned_cell_count);
-    const std::size_t unknowns = owned * 5;
     const bool with_limiter = !limiter_started_from.empty();
     if (!anderson_ || anderson_with_limiter_ != with_limiter) make_acceleration(with_limiter);
-    std::vector<double> x(started_from.begin(), started_from.begin() + std::ptrdiff_t(unknowns));
-    std::vector<double> next(state_.begin(), state_.begin() + std::ptrdiff_t(unknowns));
-    if (with_limiter) {
-        x.insert(x.end(), limiter_started_from.begin(), limiter_started_from.end());
-        next.insert(next.end(), frozen_limiter_.begin(), frozen_limiter_.end());
-    }
+    // Per cell its 5 conservative unknowns, then its 5 limiter factors (with_limiter).
+    const std::size_t per_cell = with_limiter ? 10 : 5;
+    std::vector<double> x(owned * per_cell), next(owned * per_cell);
+    for (std::size_t i = 0; i < owned; ++i)
+        for (std::size_t k = 0; k < 5; ++k) {
+            x[per_cell * i + k] = started_from[5 * i + k];
+            next[per_cell * i + k] = state_[5 * i + k];
+            if (with_limiter) {
+                x[per_cell * i + 5 + k] = limiter_started_from[5 * i + k];
+                next[per_cell * i + 5 + k] = frozen_limiter_[5 * i + k];
+            }
+        }
     anderson_->accelerate(x, next);
     // An extrapolation through a shock can overshoot where the iteration would not: such a
     // state is refused, and the history that produced it forgotten.
     bool refused = false;
     for (std::size_t i = 0; i < owned && !refused; ++i) {
         const Primitive mapped = primitive(&state_[5 * i], settings_.gas);
-        const Primitive accelerated = primitive(&next[5 * i], settings_.gas);
+        const Primitive accelerated = primitive(&next[per_cell * i], settings_.gas);
         refused = !(accelerated.density >= 0.5 * mapped.density &&
                     accelerated.pressure >= 0.5 * mapped.pressure);
     }
@@ -49,16 +53,14 @@ bool FlowSolver::accelerate(const std::vector<double>& started_from,
         anderson_->reset();
         return false;
     }
-    std::copy(next.begin(), next.begin() + std::ptrdiff_t(unknowns), state_.begin());
-    if (with_limiter)
-        for (std::size_t e = 0; e < unknowns; ++e)
-            frozen_limiter_[e] = std::clamp(next[unknowns + e], 0.0, 1.0);
+    for (std::size_t i = 0; i < owned; ++i)
+        for (std::size_t k = 0; k < 5; ++k) {
+            state_[5 * i + k] = next[per_cell * i + k];
+            if (with_limiter)
+                frozen_limiter_[5 * i + k] = std::clamp(next[per_cell * i + 5 + k], 0.0, 1.0);
+        }
     surface_current_ = false;
     return true;
-}
-
-AndersonHistory FlowSolver::acceleration_history() const {
-    return anderson_ ? anderson_->history() : AndersonHistory{};
 }
 
 void FlowSolver::restore_acceleration(AndersonHistory history, bool with_limiter) {

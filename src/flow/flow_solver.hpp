@@ -349,9 +349,9 @@ class FlowSolver {
     void reset_acceleration() {
         if (anderson_) anderson_->reset();
     }
-    // For checkpoints: the acceleration's history (empty: none), per owned cell 5 values of
-    // the state (then 5 of the limiter, with_limiter) in each of its vectors.
-    AndersonHistory acceleration_history() const;
+    // For checkpoints: the acceleration and its history (null: none); each of its vectors
+    // holds per owned cell 5 values of the state, then 5 of the limiter (with_limiter).
+    const AndersonAcceleration* acceleration() const { return anderson_.get(); }
     bool acceleration_with_limiter() const { return anderson_ && anderson_with_limiter_; }
     void restore_acceleration(AndersonHistory history, bool with_limiter);
     // Unsteady restart after `step` (>= 1) physical steps of dt: the mesh nodes are at

@@ -10,11 +10,15 @@
 
 namespace spinflex {
 
-AndersonAcceleration::AndersonAcceleration(int depth, std::vector<double> weight,
+AndersonAcceleration::AndersonAcceleration(int depth, std::vector<double> weight_pattern,
                                            SumOverRanks sum_over_ranks)
-    : depth_(std::max(1, depth)), weight_(std::move(weight)),
+    : depth_(std::max(1, depth)), weight_pattern_(std::move(weight_pattern)),
       sum_over_ranks_(std::move(sum_over_ranks)),
-      gram_(std::size_t(depth_) * std::size_t(depth_), 0.0) {}
+      gram_(std::size_t(depth_) * std::size_t(depth_), 0.0) {
+    if (weight_pattern_.empty()) weight_pattern_ = {1.0};
+    for (double& w : weight_pattern_)
+        w *= w; // the inner products weigh by the squares
+}
 
 void AndersonAcceleration::reset() {
     has_previous_ = false;
@@ -22,17 +26,33 @@ void AndersonAcceleration::reset() {
     differences_g_.clear();
 }
 
+namespace {
+std::vector<double> widened(const std::vector<float>& values) {
+    return {values.begin(), values.end()};
+}
+std::vector<float> narrowed(const std::vector<double>& values) {
+    return {values.begin(), values.end()};
+}
+} // namespace
+
+std::vector<double> AndersonAcceleration::history_gram() const {
+    std::vector<double> gram;
+    const std::size_t m = differences_f_.size(), d = std::size_t(depth_);
+    for (std::size_t i = 0; i < m; ++i)
+        for (std::size_t j = 0; j < m; ++j)
+            gram.push_back(gram_[i * d + j]);
+    return gram;
+}
+
 AndersonHistory AndersonAcceleration::history() const {
     AndersonHistory history;
     if (!has_previous_) return history;
-    history.vectors = {previous_f_, previous_g_};
-    const std::size_t m = differences_f_.size(), d = std::size_t(depth_);
-    for (std::size_t i = 0; i < m; ++i) {
-        history.vectors.push_back(differences_f_[i]);
-        history.vectors.push_back(differences_g_[i]);
-        for (std::size_t j = 0; j < m; ++j)
-            history.gram.push_back(gram_[i * d + j]);
+    history.vectors = {widened(previous_f_), previous_g_};
+    for (std::size_t i = 0; i < differences_f_.size(); ++i) {
+        history.vectors.push_back(widened(differences_f_[i]));
+        history.vectors.push_back(widened(differences_g_[i]));
     }
+    history.gram = history_gram();
     return history;
 }
 
@@ -45,11 +65,11 @@ void AndersonAcceleration::restore(AndersonHistory history) {
                     std::to_string(history.vectors.size()) + " vectors and " +
                     std::to_string(history.gram.size()) + " Gram entries does not fit depth " +
                     std::to_string(depth_));
-    previous_f_ = std::move(history.vectors[0]);
+    previous_f_ = narrowed(history.vectors[0]);
     previous_g_ = std::move(history.vectors[1]);
     for (std::size_t i = 0; i < m; ++i) {
-        differences_f_.push_back(std::move(history.vectors[2 + 2 * i]));
-        differences_g_.push_back(std::move(history.vectors[3 + 2 * i]));
+        differences_f_.push_back(narrowed(history.vectors[2 + 2 * i]));
+        differences_g_.push_back(narrowed(history.vectors[3 + 2 * i]));
         for (std::size_t j = 0; j < m; ++j)
             gram_[i * d + j] = history.gram[i * m + j];
     }
@@ -57,13 +77,17 @@ void AndersonAcceleration::restore(AndersonHistory history) {
 }
 
 void AndersonAcceleration::accelerate(std::span<const double> x, std::vector<double>& mapped) {
-    const std::size_t n = x.size();
+    const std::size_t n = x.size(), period = weight_pattern_.size();
+    if (n % period != 0 || mapped.size() != n)
+        throw Error("Anderson acceleration: vectors of " + std::to_string(n) + " and " +
+                    std::to_string(mapped.size()) + " entries for a weight pattern of " +
+                    std::to_string(period));
     std::vector<double> f(n);
     for (std::size_t e = 0; e < n; ++e)
         f[e] = mapped[e] - x[e];
     if (has_previous_) {
         // Reuse the oldest difference's storage once the ring is full.
-        std::vector<double> df, dg;
+        std::vector<float> df, dg;
         if (int(differences_f_.size()) == depth_) {
             df = std::move(differences_f_.front()), dg = std::move(differences_g_.front());
             differences_f_.erase(differences_f_.begin());
@@ -75,13 +99,15 @@ void AndersonAcceleration::accelerate(std::span<const double> x, std::vector<dou
         }
         df.resize(n), dg.resize(n);
         for (std::size_t e = 0; e < n; ++e) {
-            df[e] = f[e] - previous_f_[e];
-            dg[e] = mapped[e] - previous_g_[e];
+            df[e] = float(f[e] - double(previous_f_[e]));
+            dg[e] = float(mapped[e] - previous_g_[e]);
         }
         differences_f_.push_back(std::move(df));
         differences_g_.push_back(std::move(dg));
     }
-    previous_f_ = f;
+    previous_f_.resize(n);
+    for (std::size_t e = 0; e < n; ++e)
+        previous_f_[e] = float(f[e]);
     previous_g_ = mapped;
     has_previous_ = true;
 
@@ -90,15 +116,17 @@ void AndersonAcceleration::accelerate(std::span<const double> x, std::vector<dou
     const std::size_t m = differences_f_.size();
     if (m == 0) return;
     std::vector<double> sums(2 * m, 0.0);
+    const std::vector<float>& newest = differences_f_.back();
     for (std::size_t i = 0; i < m; ++i) {
-        const std::vector<double>& newest = differences_f_.back();
-        const std::vector<double>& stored = differences_f_[i];
+        const std::vector<float>& stored = differences_f_[i];
         double row = 0.0, against_f = 0.0;
-        for (std::size_t e = 0; e < n; ++e) {
-            const double w = weight_[e] * weight_[e] * stored[e];
-            row += w * newest[e];
-            against_f += w * f[e];
-        }
+        for (std::size_t block = 0; block < n; block += period)
+            for (std::size_t k = 0; k < period; ++k) {
+                const std::size_t e = block + k;
+                const double w = weight_pattern_[k] * double(stored[e]);
+                row += w * double(newest[e]);
+                against_f += w * f[e];
+            }
         sums[i] = row, sums[m + i] = against_f;
     }
     sum_over_ranks_(sums);
@@ -120,12 +148,12 @@ void AndersonAcceleration::accelerate(std::span<const double> x, std::vector<dou
         rhs(a) = sums[m + i] * scale(a);
     }
     const Eigen::VectorXd gamma = normal.ldlt().solve(rhs).cwiseProduct(scale);
+    if (!gamma.allFinite()) return; // G itself, as after a reset
     for (std::size_t i = 0; i < m; ++i) {
         const double g = gamma(Eigen::Index(i));
-        if (!std::isfinite(g)) continue;
-        const std::vector<double>& dg = differences_g_[i];
+        const std::vector<float>& dg = differences_g_[i];
         for (std::size_t e = 0; e < n; ++e)
-            mapped[e] -= g * dg[e];
+            mapped[e] -= g * double(dg[e]);
     }
 }
 
