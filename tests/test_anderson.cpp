@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <utility>
 
 using namespace spinflex;
 
@@ -67,6 +68,20 @@ int iterations_to(const AffineMap& map, int depth, double tolerance, int limit) 
         if (map.error(x) < tolerance) return k;
     }
     return limit + 1;
+}
+
+// The iterates of two accelerations of one map after `steps` steps from 0.
+std::pair<std::vector<double>, std::vector<double>>
+side_by_side(const AffineMap& map, AndersonAcceleration& a, AndersonAcceleration& b, int steps) {
+    const std::size_t n = std::size_t(map.c.size());
+    std::vector<double> x(n, 0.0), y(n, 0.0);
+    for (int k = 0; k < steps; ++k) {
+        std::vector<double> gx = map(x), gy = map(y);
+        a.accelerate(x, gx);
+        b.accelerate(y, gy);
+        x = std::move(gx), y = std::move(gy);
+    }
+    return {x, y};
 }
 
 } // namespace
@@ -127,13 +142,7 @@ TEST(Anderson, TheWeightsEnterTheLeastSquaresProblem) {
     uneven[0] = 1e3;
     AndersonAcceleration plain_weights(3, std::vector<double>(n, 1.0), one_rank());
     AndersonAcceleration weighted(3, uneven, one_rank());
-    std::vector<double> x(n, 0.0), y(n, 0.0);
-    for (int k = 0; k < 3; ++k) {
-        std::vector<double> gx = map(x), gy = map(y);
-        plain_weights.accelerate(x, gx);
-        weighted.accelerate(y, gy);
-        x = std::move(gx), y = std::move(gy);
-    }
+    const auto [x, y] = side_by_side(map, plain_weights, weighted, 3);
     double difference = 0.0;
     for (std::size_t e = 0; e < n; ++e)
         difference = std::max(difference, std::abs(x[e] - y[e]));
@@ -148,13 +157,7 @@ TEST(Anderson, AWeightPatternIsRepeatedAlongTheVector) {
         whole[e] = e % 3 == 0 ? 5.0 : (e % 3 == 1 ? 0.2 : 1.0);
     AndersonAcceleration by_pattern(3, {5.0, 0.2, 1.0}, one_rank());
     AndersonAcceleration by_entry(3, whole, one_rank());
-    std::vector<double> x(n, 0.0), y(n, 0.0);
-    for (int k = 0; k < 6; ++k) {
-        std::vector<double> gx = map(x), gy = map(y);
-        by_pattern.accelerate(x, gx);
-        by_entry.accelerate(y, gy);
-        x = std::move(gx), y = std::move(gy);
-    }
+    const auto [x, y] = side_by_side(map, by_pattern, by_entry, 6);
     EXPECT_EQ(x, y);
     std::vector<double> odd(n + 1, 0.0), mapped(n + 1, 0.0);
     EXPECT_THROW(by_pattern.accelerate(odd, mapped), std::exception); // 13 entries, period 3

@@ -445,9 +445,10 @@ class FlowSolver {
         GmresWorkspace krylov;
     } newton_buffers_;
     std::vector<double> lusgs_rhs_, lusgs_delta_; // an LU-SGS iteration's, kept likewise
-    std::unique_ptr<AndersonAcceleration>
-        anderson_;                       // settings.anderson_depth > 0, made at first use
-    bool anderson_with_limiter_ = false; // its vectors hold the limiter too
+    // settings.anderson_depth > 0: the acceleration, made at first use, and whether its
+    // vectors hold the limiter factors too.
+    std::unique_ptr<AndersonAcceleration> anderson_;
+    bool anderson_with_limiter_ = false;
     std::vector<Index> ilu_offsets_, ilu_columns_, ilu_faces_; // block ILU(0) pattern
     std::vector<float> ilu_values_;                            // and its L, U blocks
     std::vector<Index> ilu_sequence_;       // the cells in the order of elimination
