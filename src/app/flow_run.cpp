@@ -226,7 +226,11 @@ void FlowRun::restart() {
     solver_.set_limiter_stall(info.limiter_stall_least, int(info.limiter_stall_iterations));
     cfl_.restore(info.cfl, info.cfl_last_residual, info.cfl_last_second_order,
                  int(info.cfl_level_iterations));
-    const ComponentStates components = read_checkpoint_components(path);
+    // The components, read once for the two that need them.
+    const ComponentStates components =
+        fields.count("anderson_history") || fields.count("preconditioner_state")
+            ? read_checkpoint_components(path)
+            : ComponentStates{};
     if (fields.count("anderson_history") && case_.flow.anderson_depth > 0) {
         const auto found = components.find("flow_anderson");
         if (found == components.end())

@@ -27,9 +27,6 @@ void AndersonAcceleration::reset() {
 }
 
 namespace {
-std::vector<double> widened(const std::vector<float>& values) {
-    return {values.begin(), values.end()};
-}
 std::vector<float> narrowed(const std::vector<double>& values) {
     return {values.begin(), values.end()};
 }
@@ -44,13 +41,14 @@ std::vector<double> AndersonAcceleration::history_gram() const {
     return gram;
 }
 
+// Through the in-place reads a checkpoint uses, so that both see one order.
 AndersonHistory AndersonAcceleration::history() const {
     AndersonHistory history;
-    if (!has_previous_) return history;
-    history.vectors = {widened(previous_f_), previous_g_};
-    for (std::size_t i = 0; i < differences_f_.size(); ++i) {
-        history.vectors.push_back(widened(differences_f_[i]));
-        history.vectors.push_back(widened(differences_g_[i]));
+    const std::size_t n = previous_g_.size();
+    for (int v = 0; v < history_vectors(); ++v) {
+        std::vector<double>& vector = history.vectors.emplace_back(n);
+        for (std::size_t e = 0; e < n; ++e)
+            vector[e] = history_value(v, e);
     }
     history.gram = history_gram();
     return history;
