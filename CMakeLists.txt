@@ -83,7 +83,7 @@ add_library(spinflex_flow STATIC src/flow/flux/physical_flux.cpp src/flow/flux/r
   src/flow/flux/ausm_plus.cpp src/flow/flux/rusanov.cpp src/flow/bc/boundary_condition.cpp src/flow/bc/slip_wall.cpp
   src/flow/bc/symmetry.cpp src/flow/bc/farfield.cpp src/flow/bc/supersonic_inflow.cpp
   src/flow/bc/supersonic_outflow.cpp src/flow/gradients.cpp src/flow/ale_geometry.cpp src/flow/flow_solver.cpp
-  src/flow/newton_krylov.cpp src/flow/residual_peak.cpp src/flow/block_preconditioner.cpp src/flow/linear/gmres.cpp src/flow/linear/anderson.cpp src/flow/anderson_iteration.cpp src/flow/flow_config.cpp src/flow/cfl_control.cpp src/flow/flutter_freestream.cpp
+  src/flow/newton_krylov.cpp src/flow/step_start.cpp src/flow/residual_peak.cpp src/flow/block_preconditioner.cpp src/flow/linear/gmres.cpp src/flow/linear/anderson.cpp src/flow/anderson_iteration.cpp src/flow/flow_config.cpp src/flow/cfl_control.cpp src/flow/flutter_freestream.cpp
   src/flow/freestream_similarity.cpp)
 target_link_libraries(spinflex_flow PUBLIC spinflex_io Eigen3::Eigen)
 

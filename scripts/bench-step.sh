@@ -4,13 +4,16 @@
 # from the steady flow (the first 10 are the start and are reported apart):
 #   missile (default): cases/missile/aeroelastic_spin_coarse.yaml (AUSM+ second order,
 #     Newton-Krylov + block ILU in the streamwise order, 3.5 orders per step from the
-#     extrapolated start, 8 modes, eta_1(0) = 1, spinning; or 2 Newton steps once Q
-#     settles to 1e-4 at 2.75 orders: reported last, as extrapolated_kept_force_stop, the
-#     variants before it without that stop), first the settings it replaced
-#     (partition_kept: the partition's order, 3 orders from U^n, kept K steps);
+#     quadratic extrapolation with the limiter relaxed between steps, 8 modes,
+#     eta_1(0) = 1, spinning; or once Q settles to 1e-4 at 2.75 orders: reported last, as
+#     quadratic_relaxed_force_stop; before it extrapolated_kept_force_stop, the same with
+#     the linear start and the live limiter, and the variants before that without the stop
+#     on Q either), first the settings it replaced (partition_kept: the partition's order,
+#     3 orders from U^n, kept K steps);
 #   --wing: cases/agard445/flutter_coarse.yaml (Roe, V_f = 0.342, 4 modes, 3 orders per
-#     step from the extrapolated start by GMRES on the assembled first-order Jacobian:
-#     reported last, as first_order_extrapolated_kept; the matrix-free variants before it
+#     step by GMRES on the assembled first-order Jacobian from the quadratic extrapolation:
+#     reported last, as first_order_quadratic_kept, after first_order_extrapolated_kept
+#     from the linear one; the matrix-free variants before them
 #     at 3.5 orders and GMRES to 0.03, the settings that keep their Q within 1e-4);
 # each with the case file's drop orders and GMRES, and numerics.preconditioner_refresh
 # newton_step, then physical_step, then physical_step kept for the case file's
@@ -23,7 +26,7 @@
 #   usage: scripts/bench-step.sh [--wing] [STEPS (default 30)] [REPEATS (default 2)]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
+if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,26p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
 wing=0
 if [ "${1:-}" = "--wing" ]; then wing=1; shift; fi
 steps=${1:-30}
@@ -71,10 +74,20 @@ if grep -q "^  force_tolerance:" "$cases/$unsteady.yaml"; then
   variants="$variants extrapolated_kept_force_stop"
   no_force_stop=(-e "/^  force_tolerance:/d" -e "/^  force_stop_min_drop_orders:/d")
 fi
+# A case file that relaxes the limiter between steps and starts from the quadratic
+# extrapolation (the missile's) is its own last variant; the variants before it take the
+# live limiter and the linear start.
+if grep -q "^  limiter_step_relaxation:" "$cases/$unsteady.yaml"; then
+  variants="$variants quadratic_relaxed_force_stop"
+elif [ ${#matrix_free[@]} -gt 0 ] && grep -q "^  subiteration_start: extrapolated_quadratic" "$cases/$unsteady.yaml"; then
+  variants="$variants first_order_quadratic_kept" # (the wing's case file: the quadratic start alone)
+fi
 for variant in $variants; do
-  own=("${matrix_free[@]}" "${no_force_stop[@]}")
+  own=("${matrix_free[@]}" "${no_force_stop[@]}" -e "/^  limiter_step_relaxation:/d")
   [ "$variant" = first_order_extrapolated_kept ] && own=()
-  [ "$variant" = extrapolated_kept_force_stop ] && own=()
+  [ "$variant" = extrapolated_kept_force_stop ] && own=(-e "/^  limiter_step_relaxation:/d")
+  [ "$variant" = quadratic_relaxed_force_stop ] && own=()
+  [ "$variant" = first_order_quadratic_kept ] && own=()
   [ "$variant" = partition_kept ] && own=("${no_force_stop[@]}" -e "/^  ilu_ordering:/d" -e "/^  preconditioner_states:/d"
                                         -e "s|^  subiteration_drop_orders: .*|  subiteration_drop_orders: 3|")
   sed "${own[@]}" -e "s|file: mesh/${name}_coarse.msh|file: $mesh|" -e "s|file: structure.yaml|file: $cases/structure.yaml|" \
@@ -89,6 +102,8 @@ for variant in $variants; do
     kept | partition_kept) settings="preconditioner_refresh: physical_step\n  preconditioner_refresh_steps: $kept" ;;
     extrapolated_physical_step) settings="preconditioner_refresh: physical_step\n  subiteration_start: extrapolated" ;;
     extrapolated_kept | first_order_extrapolated_kept | extrapolated_kept_force_stop) settings="preconditioner_refresh: physical_step\n  preconditioner_refresh_steps: $kept\n  subiteration_start: extrapolated" ;;
+    first_order_quadratic_kept) settings="preconditioner_refresh: physical_step\n  preconditioner_refresh_steps: $kept\n  subiteration_start: extrapolated_quadratic" ;;
+    quadratic_relaxed_force_stop) settings="preconditioner_refresh: physical_step\n  preconditioner_refresh_steps: $kept\n  subiteration_start: extrapolated_quadratic" ;;
   esac
   sed -i -e "s|^  preconditioner: block_ilu.*|  preconditioner: block_ilu\n  $settings|" "$work/$variant.yaml"
   grep -q "^  preconditioner_refresh: " "$work/$variant.yaml" || { echo "bench-step.sh: no block_ilu preconditioner in $work/$variant.yaml" >&2; exit 1; }

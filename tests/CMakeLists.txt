@@ -12,7 +12,7 @@ set_tests_properties(generate_test_meshes PROPERTIES FIXTURES_SETUP meshes TIMEO
 
 add_executable(spinflex_tests test_mesh_readers.cpp test_mesh_errors.cpp test_case_meshes.cpp
   test_beam_model.cpp test_spinning_equations.cpp test_hlm_integrator.cpp test_modal_models.cpp
-  test_fluxes.cpp test_rigid_motion.cpp test_gmres.cpp test_anderson.cpp test_flutter_freestream.cpp test_matrix_pencil.cpp
+  test_fluxes.cpp test_rigid_motion.cpp test_gmres.cpp test_anderson.cpp test_step_start.cpp test_flutter_freestream.cpp test_matrix_pencil.cpp
   test_flutter_search.cpp test_cfl_control.cpp test_gradients.cpp test_process_memory.cpp)
 target_link_libraries(spinflex_tests PRIVATE spinflex_structure spinflex_flow spinflex_motion spinflex_analysis
   spinflex_huge_pages GTest::gtest_main)

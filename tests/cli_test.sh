@@ -485,7 +485,7 @@ check "an unknown key in time.start is refused" expect_exit 1 "$spinflex" run "$
 check_output "naming the valid ones" "$work/err.txt" "unknown key 'time.start.limiter' (valid keys: steps, pseudo_time_solver, cfl, max_subiterations, subiteration_drop_orders, subiteration_start)"
 sed -i 's/, limiter: none}}/, subiteration_start: sideways}}/' "$work/started_bad.yaml"
 check "an unknown start of the start phase is refused" expect_exit 1 "$spinflex" run "$work/started_bad.yaml"
-check_output "naming file, line and the valid ones" "$work/err.txt" "started_bad.yaml:.*'time.start.subiteration_start': unknown start 'sideways' (valid: previous_step, extrapolated)"
+check_output "naming file, line and the valid ones" "$work/err.txt" "started_bad.yaml:.*'time.start.subiteration_start': unknown start 'sideways' (valid: previous_step, extrapolated; the extrapolation's order is numerics')"
 flow_case bad_name 10
 sed -i 's|^case: bad_name|case: ../../escaped|' "$work/bad_name.yaml"
 check "a case name that is a path is refused" expect_exit 1 "${mpirun[@]}" -np 2 "$spinflex" run "$work/bad_name.yaml"
@@ -624,7 +624,7 @@ check "an unknown preconditioner is refused" expect_exit 1 "$spinflex" run "$wor
 check_output "naming the file, line and the valid ones" "$work/err.txt" "bad_flow.yaml:4: 'numerics.preconditioner': unknown preconditioner 'ilu' (valid: scalar, block_sgs, block_ilu)"
 sed -i -e 's/preconditioner: ilu}/subiteration_start: quadratic}/' "$work/bad_flow.yaml"
 check "an unknown sub-iteration start is refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
-check_output "naming the valid ones" "$work/err.txt" "bad_flow.yaml:4: 'numerics.subiteration_start': unknown start 'quadratic' (valid: previous_step, extrapolated)"
+check_output "naming the valid ones" "$work/err.txt" "bad_flow.yaml:4: 'numerics.subiteration_start': unknown start 'quadratic' (valid: previous_step, extrapolated, extrapolated_quadratic)"
 sed -i -e 's/subiteration_start: quadratic}/preconditioner_refresh: every_step}/' "$work/bad_flow.yaml"
 check "an unknown preconditioner refresh is refused" expect_exit 1 "$spinflex" run "$work/bad_flow.yaml"
 check_output "naming the valid ones" "$work/err.txt" "bad_flow.yaml:4: 'numerics.preconditioner_refresh': unknown refresh 'every_step' (valid: newton_step, physical_step)"
@@ -795,6 +795,36 @@ check_output "says that its path differs from a straight run's" "$work/out.txt" 
 coupled_case across_three 2 "" across_three "physical_step, preconditioner_refresh_steps: 3"
 check "factors kept for a count that does not divide checkpoint_every are refused" expect_exit 1 "${mpirun[@]}" -np 2 "$spinflex" run "$work/across_three.yaml"
 check_output "naming both keys" "$work/err.txt" "'numerics.preconditioner_refresh_steps': 3 does not divide output.checkpoint_every (200): a restart from a checkpoint builds the preconditioner"
+# The limiter relaxed between steps and the quadratic start (the missile's case files):
+# 4 steps straight and 3 then a restart for 1 more end in the same bits (the checkpoint
+# holds U^(n-2) and the step's limiter factors); 1 rank as 2; the keys' refusals.
+relaxed="physical_step, limiter_step_relaxation: 0.5, subiteration_start: extrapolated_quadratic"
+coupled_case relaxed_straight 4 "" relaxed_straight "$relaxed"
+coupled_case relaxed_one 4 "" relaxed_one "$relaxed"
+coupled_case relaxed_first 3 "" relaxed_first "$relaxed"
+check "coupled missile, limiter relaxed between steps, quadratic start, 4 steps" "${mpirun[@]}" -np 2 "$spinflex" run "$work/relaxed_straight.yaml"
+check "and on 1 rank" "${mpirun[@]}" -np 1 "$spinflex" run "$work/relaxed_one.yaml"
+check "1 rank and 2 ranks: the same modal history (1e-10)" compare_histories "$work/coupled/relaxed_one/relaxed_one_history.h5" "$work/coupled/relaxed_straight/relaxed_straight_history.h5" 1e-10 subiterations,residual_evaluations,linear_iterations,residual_drop_orders,force_change
+check "and 3 steps" "${mpirun[@]}" -np 2 "$spinflex" run "$work/relaxed_first.yaml"
+check "whose checkpoint holds U^(n-2) and the limiter factors" bash -c "h5ls '$work/coupled/relaxed_first/relaxed_first_checkpoint.h5/fields' | grep -q '^state_nm1 ' && h5ls '$work/coupled/relaxed_first/relaxed_first_checkpoint.h5/fields' | grep -q '^limiter '"
+cp "$work/coupled/relaxed_first/relaxed_first_history.h5" "$work/coupled/relaxed_first/relaxed_second_history.h5"
+coupled_case relaxed_second 4 "" relaxed_first "$relaxed"
+check "then 1 more after a restart at step 3" "${mpirun[@]}" -np 2 "$spinflex" run "$work/relaxed_second.yaml" --restart "$work/coupled/relaxed_first/relaxed_first_checkpoint.h5"
+check "the restart: the same history, bit for bit" compare_histories "$work/coupled/relaxed_straight/relaxed_straight_history.h5" "$work/coupled/relaxed_first/relaxed_second_history.h5" 0
+check "and the same state and limiter, bit for bit" h5diff "$work/coupled/relaxed_straight/relaxed_straight_checkpoint.h5" "$work/coupled/relaxed_first/relaxed_second_checkpoint.h5" /fields /fields
+coupled_case relaxed_plain 4 "" relaxed_plain "physical_step"
+check "a case without the keys continues from such a checkpoint" "${mpirun[@]}" -np 2 "$spinflex" run "$work/relaxed_plain.yaml" --restart "$work/coupled/relaxed_first/relaxed_first_checkpoint.h5"
+coupled_case relaxed_old 4 "" relaxed_old "$relaxed"
+check "and one with them from a checkpoint without the fields" "${mpirun[@]}" -np 2 "$spinflex" run "$work/relaxed_old.yaml" --restart "$work/coupled/kept_first/kept_first_checkpoint.h5"
+check_output "saying that its first step takes the linear start" "$work/out.txt" "kept_first_checkpoint.h5 has no state_nm1 (U^(n-2)): the first step starts from the linear extrapolation"
+check_output "and the live limiter" "$work/out.txt" "kept_first_checkpoint.h5 has no limiter factors: the first step takes the live limiter"
+flow_case bad_step_relaxation 10
+sed -i -e 's/^numerics: {/numerics: {limiter_step_relaxation: 0.5, /' "$work/bad_step_relaxation.yaml"
+check "the step relaxation in a steady run is refused" expect_exit 1 "$spinflex" run "$work/bad_step_relaxation.yaml"
+check_output "saying what it is for" "$work/err.txt" "bad_step_relaxation.yaml:[0-9]*: 'time.mode': numerics.limiter_step_relaxation is for unsteady runs"
+coupled_case bad_relaxation 4 "" bad "physical_step, limiter_step_relaxation: 1.5"
+check "a relaxation above 1 is refused" expect_exit 1 "$spinflex" run "$work/bad_relaxation.yaml"
+check_output "naming the key" "$work/err.txt" "bad_relaxation.yaml:[0-9]*: 'numerics.limiter_step_relaxation': must be in (0, 1]"
 cat > "$work/bad_centre.yaml" <<YAML
 mesh: {file: $meshes/missile_tiny.msh}
 freestream: {mach: 2.5, pressure: 35600.0, temperature: 236.15}
@@ -878,6 +908,12 @@ agard_case agard_search 60 search
 check "flutter search, 2 points of 60 steps" exits_0_or_3 "${mpirun[@]}" -np 2 "$spinflex" flutter "$work/agard_search.yaml" --speed-index 0.30:0.40 --max-points 2
 check_output "identifies each point's flutter mode" "$work/out.txt" "speed index 0.40000: flutter mode .* Hz (omega/omega_alpha .*), damping ratio"
 check_output "after running each (the marker the resumed call below must not print)" "$work/out.txt" "speed index 0.30000: V "
+cp "$work/out.txt" "$work/search_out.txt"
+check "each point's progress lines time its own steps (not the points before it)" /usr/bin/python3 -c "
+import re, sys
+rates = [float(m) for m in re.findall(r'step +60 .* ([0-9.]+) s/step', open('$work/search_out.txt').read())]
+print(rates)
+sys.exit(0 if len(rates) == 2 and rates[1] < 1.5 * rates[0] else 1)"
 check "writes the table of points" /usr/bin/python3 -c "
 import sys, h5py
 f = h5py.File('$work/agard/search/agard_search_flutter.h5')

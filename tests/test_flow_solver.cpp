@@ -5,6 +5,7 @@
 #include "core/constants.hpp"
 #include "flow/cfl_control.hpp"
 #include "flow/flow_solver.hpp"
+#include "flow/step_start.hpp"
 #include "flow_test_support.hpp"
 #include "io/hdf5_file.hpp"
 #include "motion/rigid_motion.hpp"
@@ -476,6 +477,8 @@ struct SodOptions {
     int refresh_steps = 1;
     bool first_order_operator = false;
     bool ilu_streamwise = false, face_states = false;
+    bool quadratic_start = false;    // with extrapolate_start
+    double limiter_relaxation = 1.0; // limiter_step_relaxation
     double* start_relative = nullptr;
     long long* jacobian_builds = nullptr;
 };
@@ -488,6 +491,8 @@ std::vector<double> sod_with(PseudoTimeSolver pseudo, int cells, double orders, 
     FlowSettings settings = sod_settings();
     settings.krylov_first_order_jacobian = options.first_order_operator;
     settings.extrapolate_start = options.extrapolate_start;
+    settings.quadratic_extrapolation = options.quadratic_start;
+    settings.limiter_step_relaxation = options.limiter_relaxation;
     settings.preconditioner_per_physical_step = options.preconditioner_per_step;
     settings.preconditioner_refresh_steps = options.refresh_steps;
     settings.ilu_streamwise = options.ilu_streamwise;
@@ -577,6 +582,120 @@ TEST(FlowSolver, AnExtrapolatedStartSolvesTheSameUnsteadyEquationsFromCloser) {
     EXPECT_LT(reported_difference(extrapolated, plain, what), 1e-6);
     EXPECT_NEAR(plain_start, 1.0, 1e-12);
     EXPECT_LT(extrapolated_start, 0.7);
+}
+
+TEST(FlowSolver, AQuadraticStartSolvesTheSameUnsteadyEquations) {
+    // 3 U^n - 3 U^(n-1) + U^(n-2) from the third step on (the linear one before): the
+    // path changes, not the equations (the limiter stays that of U^n).
+    int most_linear = 0, most_quadratic = 0;
+    double linear_start = 0.0, quadratic_start = 0.0;
+    const auto linear = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_linear,
+                                 {.preconditioner = "block_ilu",
+                                  .extrapolate_start = true,
+                                  .start_relative = &linear_start});
+    const auto quadratic = sod_with(PseudoTimeSolver::newton_krylov, 60, 8.0, most_quadratic,
+                                    {.preconditioner = "block_ilu",
+                                     .extrapolate_start = true,
+                                     .quadratic_start = true,
+                                     .start_relative = &quadratic_start});
+    char what[112];
+    std::snprintf(what, sizeof what,
+                  "start residual / that of U^n %.3f (quadratic) vs %.3f (linear)", quadratic_start,
+                  linear_start);
+    EXPECT_LT(reported_difference(quadratic, linear, what), 1e-6);
+    EXPECT_LT(quadratic_start, linear_start); // (0.098 against 0.202 when written)
+}
+
+namespace {
+
+// The Sod tube with dual time as in SodShockTubeWithDualTimeConvergesToTheExactSolution
+// (LU-SGS, 1e-4 per step), the limiter relaxed between steps by `relaxation`: its L1
+// density error against the exact solution at t = 0.2, and its global state.
+double sod_l1_error(int cells, double relaxation, std::vector<double>* global = nullptr) {
+    const test::ExactRiemann exact({1.0, 0.0, 1.0}, {0.125, 0.0, 0.1}, 1.4);
+    DistributedMesh distributed = sod_tube(cells);
+    FlowSettings settings = sod_settings();
+    settings.limiter_step_relaxation = relaxation;
+    FlowSolver solver(world(), distributed, settings);
+    start_sod(solver);
+    const Mesh& mesh = distributed.mesh;
+    for (int step = 0; step < cells; ++step) {
+        solver.begin_physical_step(0.2 / cells);
+        for (int sub = 0; sub < 40; ++sub)
+            if (solver.iterate(10.0).relative < 1e-4) break;
+        solver.end_physical_step();
+    }
+    double error = 0.0;
+    for (Index c = 0; c < mesh.owned_cell_count; ++c) {
+        const double rho = solver.state()[std::size_t(c) * 5];
+        error += std::abs(rho - exact.sample((mesh.cell_centroid[c].x - 0.5) / 0.2).density) *
+                 mesh.cell_volume[c];
+    }
+    if (global) *global = gather_global(distributed, solver.state(), 5);
+    return world().sum(error) / (0.02 * 0.02);
+}
+
+} // namespace
+
+TEST(FlowSolver, ALimiterRelaxedBetweenStepsFollowsItsRule) {
+    // Two runs in step: the first step takes the live limiter in both (no earlier factors),
+    // so both reach the same U^1; in the second the relaxed run's factors must be
+    // min(live, previous + 1/2 (live - previous)) of the live run's, to the last bit.
+    DistributedMesh distributed = sod_tube(60);
+    FlowSettings settings = sod_settings();
+    FlowSolver live(world(), distributed, settings);
+    settings.limiter_step_relaxation = 0.5;
+    FlowSolver relaxed(world(), distributed, settings);
+    start_sod(live);
+    start_sod(relaxed);
+    std::vector<double> previous;
+    for (int step = 0; step < 2; ++step) {
+        for (FlowSolver* solver : {&live, &relaxed}) {
+            solver->begin_physical_step(0.2 / 60);
+            for (int sub = 0; sub < 40; ++sub)
+                if (solver->iterate(10.0).relative < 1e-6) break;
+        }
+        const std::vector<double>& a = live.limiter_factors();
+        const std::vector<double>& b = relaxed.limiter_factors();
+        ASSERT_EQ(a.size(), b.size());
+        double largest = 0.0;
+        int moved = 0;
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            const double expected =
+                step == 0 ? a[k] : relaxed_limiter_factor(previous[k], a[k], 0.5);
+            largest = std::max(largest, std::abs(b[k] - expected));
+            moved += expected != a[k];
+        }
+        EXPECT_EQ(world().max(largest), 0.0) << "step " << step + 1;
+        const double moved_anywhere = world().sum(double(moved));
+        if (step == 1) {
+            EXPECT_GT(moved_anywhere, 0.0) << "the shock moved some factor up";
+        }
+        previous = b;
+        for (FlowSolver* solver : {&live, &relaxed})
+            solver->end_physical_step();
+    }
+}
+
+TEST(FlowSolver, ALimiterRelaxedBetweenStepsKeepsTheSodSolution) {
+    // The relaxed limiter rises by half the live one's rise per step and falls with it at
+    // once: about as accurate as the live one against the exact solution (which the live one
+    // meets at 5e-3 here, SodShockTubeWithDualTimeConvergesToTheExactSolution), and the
+    // same on one and two ranks.
+    std::vector<double> global;
+    const double live = sod_l1_error(100, 1.0);
+    const double relaxed = sod_l1_error(100, 0.5, &global);
+    if (world().is_root())
+        std::printf("[ info ] Sod, 100 cells: L1 density error %.4e (limiter relaxed by 1/2 "
+                    "between steps) against %.4e (live)\n",
+                    relaxed, live);
+    EXPECT_LT(relaxed, 1.1 * live);
+    EXPECT_LT(relaxed, 8e-3);
+    const auto serial = compare_with_serial("sod_relaxed_limiter", global);
+    if (!serial.empty()) {
+        EXPECT_LT(l1_relative_difference(global, serial), 1e-5);
+        EXPECT_LT(max_relative_difference(global, serial), 1e-4);
+    }
 }
 
 TEST(FlowSolver, NewtonKrylovAndLuSgsSolveTheSameUnsteadyEquations) {

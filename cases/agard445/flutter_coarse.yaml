@@ -38,7 +38,11 @@ numerics:
   preconditioner: block_ilu
   preconditioner_refresh: physical_step   # the Jacobian built once per step (here harmless)
   preconditioner_refresh_steps: 10    # and kept for 10 steps, rebuilt when it has gone stale
-  subiteration_start: extrapolated    # from 2 U^n - U^(n-1), the limiter of U^n
+  # From 3 U^n - 3 U^(n-1) + U^(n-2), the limiter of U^n (the same equations): steps 11-100
+  # 3.8 residual evaluations instead of 5.2, 0.70 of the time, Q as close to converged
+  # steps (docs/performance.md, session 28). The live limiter is kept: relaxed between steps
+  # (the missile's limiter_step_relaxation) it gained 0.65 but moved Q by 1.2e-4.
+  subiteration_start: extrapolated_quadratic
 boundaries:
   wall: slip_wall
   symmetry: symmetry

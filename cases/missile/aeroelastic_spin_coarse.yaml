@@ -29,7 +29,16 @@ numerics:
   # nearly triangular): 20-22 residual evaluations per step instead of 28, Q within 2e-5
   # of converged steps (scripts/bench-step.sh; docs/performance.md).
   ilu_ordering: streamwise
-  subiteration_start: extrapolated    # from 2 U^n - U^(n-1), the limiter of U^n
+  # From 3 U^n - 3 U^(n-1) + U^(n-2) (the limiter of U^n), the limiter relaxed half way
+  # from the previous step's: the live one alternates between steps in the fins' shock
+  # cells, and that was most of each step's start residual. Steps 11-360 from the steady
+  # flow 12.6 residual evaluations instead of 16.4 (no spin 11.6 instead of 14.7), steps
+  # 301-360 10.5 instead of 15.1 with Q 6.6 times closer to converged steps; the relaxed
+  # limiter moves Q by at most 3e-4 of its largest after step 20 (1.9e-3 in step 2 of the
+  # impulsive start), within the time step's own error (docs/performance.md, session 28;
+  # the results in docs/validation.md were made with the live limiter and the linear start).
+  subiteration_start: extrapolated_quadratic
+  limiter_step_relaxation: 0.5
 boundaries:
   wall: slip_wall
   farfield: farfield

@@ -48,15 +48,19 @@ class UnsteadyRun {
     void set_up_coupling(const ConfigSection& root);
     void report_motion() const;
     void start_or_resume();
+    void restore_step_start(std::map<std::string, std::vector<double>>& fields,
+                            const std::string& path);
     void report_initial_state(const MotionReport& initial);
     void open_history();
     void record(const StepReport& report);
     void log_progress(const StepReport& report);
     void check_convergence(const StepReport& report);
+    // The flow after the step just taken, or before the step in progress (a failed or
+    // interrupted one, which a restart repeats): its time levels and, where the case uses
+    // them, the older level of the quadratic start and the limiter the next step relaxes.
     // (the report is also kept: the last checkpoint's, for the final log line)
-    FileWriteReport write_step_checkpoint(const std::vector<double>& current,
-                                          const std::vector<double>& previous,
-                                          const ComponentStates& components);
+    enum class Levels { after_step, before_step };
+    FileWriteReport write_step_checkpoint(Levels levels, const ComponentStates& components);
     void write_surface(long long step);
     FrameCoefficients frame_coefficients();
     int stop_early(const std::string& reason);
@@ -91,6 +95,7 @@ class UnsteadyRun {
     std::vector<std::unique_ptr<TimeHistory>> histories_; // /history, then /modal/*
     std::vector<std::function<void(const StepReport&)>> observers_;
     long long first_step_ = 0;
+    double stepping_since_ = 0.0; // elapsed() when the steps began (for the s/step and ETA)
     bool new_run_ = true;
     MotionReport initial_motion_;
 };
@@ -166,6 +171,33 @@ void UnsteadyRun::report_motion() const {
     log("\n");
 }
 
+// What the next step's start takes from earlier steps, where the case uses it: U^(n-2)
+// for the quadratic extrapolation and the limiter factors the next step's are relaxed from.
+// From the checkpoint when it holds them (the run continues as the straight run would),
+// else the first step starts from the linear extrapolation and the live limiter.
+void UnsteadyRun::restore_step_start(std::map<std::string, std::vector<double>>& fields,
+                                     const std::string& path) {
+    const FlowSettings& flow = solver_->settings();
+    const char* differs = "(the path differs from a straight run's within the sub-iterations' "
+                          "tolerance)";
+    if (flow.quadratic_extrapolation) {
+        if (fields.count("state_nm1"))
+            solver_->older_state() = std::move(fields.at("state_nm1"));
+        else
+            log("[%8.2f s] %s has no state_nm1 (U^(n-2)): the first step starts from the "
+                "linear extrapolation %s\n",
+                elapsed(), path.c_str(), differs);
+    }
+    if (flow.limiter_step_relaxation < 1.0) {
+        if (fields.count("limiter"))
+            solver_->set_limiter(std::move(fields.at("limiter")), true); // as after its step
+        else
+            log("[%8.2f s] %s has no limiter factors: the first step takes the live limiter of its "
+                "U^n, unrelaxed %s\n",
+                elapsed(), path.c_str(), differs);
+    }
+}
+
 void UnsteadyRun::start_or_resume() {
     const TimeSettings& time = case_.time;
     if (paths_.restart_file.empty()) {
@@ -177,8 +209,9 @@ void UnsteadyRun::start_or_resume() {
     std::map<std::string, std::vector<double>> fields;
     ComponentStates components;
     try {
-        fields = read_checkpoint(world_, mesh_, path, {"state", "state_n?"}, info,
-                                 paths_.provenance.mesh_fingerprint);
+        fields =
+            read_checkpoint(world_, mesh_, path, {"state", "state_n?", "state_nm1?", "limiter?"},
+                            info, paths_.provenance.mesh_fingerprint);
         components = read_checkpoint_components(path);
     } catch (const Error& error) {
         throw CollectiveError(error.what());
@@ -216,6 +249,7 @@ void UnsteadyRun::start_or_resume() {
         throw CollectiveError(path + ": a checkpoint of a coupled run cannot continue a run "
                                      "without the structure");
     solver_->previous_state() = std::move(fields.at("state_n"));
+    restore_step_start(fields, path);
     {
         // U^(n-1) is checked as U^n is: swap it in for the check.
         std::swap(solver_->state(), solver_->previous_state());
@@ -419,7 +453,10 @@ void UnsteadyRun::check_convergence(const StepReport& report) {
 void UnsteadyRun::log_progress(const StepReport& report) {
     const long long steps = case_.time.steps;
     if (report.step % paths_.progress_every != 0 && report.step != steps) return;
-    const double per_step = elapsed() / double(std::max(1LL, report.step - first_step_));
+    // Per step of this run's steps: without the set-up, and in a flutter search without
+    // the points before it (the log's clock is the job's).
+    const double per_step =
+        (elapsed() - stepping_since_) / double(std::max(1LL, report.step - first_step_));
     const Coefficients c = frame_coefficients().body;
     char modal[96] = "";
     if (structure_) {
@@ -442,11 +479,22 @@ void UnsteadyRun::log_progress(const StepReport& report) {
     steps_at_limit_ = 0;
 }
 
-FileWriteReport UnsteadyRun::write_step_checkpoint(const std::vector<double>& current,
-                                                   const std::vector<double>& previous,
+FileWriteReport UnsteadyRun::write_step_checkpoint(Levels levels,
                                                    const ComponentStates& components) {
+    const FlowSolver& flow = *solver_;
+    const bool after = levels == Levels::after_step;
+    const std::vector<double>& current = after ? flow.state() : solver_->previous_state();
+    const std::vector<double>& previous =
+        after ? solver_->previous_state() : solver_->older_state();
+    const std::vector<double>& older = after ? solver_->older_state() : flow.oldest_state();
+    const std::vector<double>& limiter =
+        after ? flow.limiter_factors() : flow.previous_step_limiter();
     std::vector<CellField> fields{{"state", current, 5}};
     if (!previous.empty()) fields.push_back({"state_n", previous, 5});
+    if (flow.settings().quadratic_extrapolation && older.size() == current.size())
+        fields.push_back({"state_nm1", older, 5});
+    if (flow.settings().limiter_step_relaxation < 1.0 && !limiter.empty())
+        fields.push_back({"limiter", limiter, 5});
     const long long step = step_->step();
     CheckpointInfo info{step,
                         double(step) * case_.time.time_step_s,
@@ -481,10 +529,10 @@ void UnsteadyRun::fail_in_step(const std::exception& error, bool flow_diverged,
     // The state before the failed step: after a motion failure the flow still holds it;
     // within the flow step it is the step's previous time level.
     if (flow_diverged) {
-        write_step_checkpoint(solver_->previous_state(), solver_->older_state(), before);
+        write_step_checkpoint(Levels::before_step, before);
         solver_->state() = solver_->previous_state();
     } else {
-        write_step_checkpoint(std::as_const(*solver_).state(), solver_->previous_state(), before);
+        write_step_checkpoint(Levels::after_step, before);
     }
     write_fields(world_, mesh_, *solver_, solution, step_->time(), paths_.provenance);
     throw CollectiveError(std::string(error.what()) + " in step " + std::to_string(step_->step()) +
@@ -495,8 +543,7 @@ void UnsteadyRun::fail_in_step(const std::exception& error, bool flow_diverged,
 
 int UnsteadyRun::stop_in_step(const std::string& reason, const ComponentStates& before) {
     // The flow before the step: its previous time levels (as after a divergence).
-    const FileWriteReport checkpoint =
-        write_step_checkpoint(solver_->previous_state(), solver_->older_state(), before);
+    const FileWriteReport checkpoint = write_step_checkpoint(Levels::before_step, before);
     solver_->state() = solver_->previous_state();
     const FileWriteReport solution =
         write_fields(world_, mesh_, *solver_, paths_.path(".h5"), step_->time(), paths_.provenance);
@@ -510,8 +557,7 @@ int UnsteadyRun::stop_in_step(const std::string& reason, const ComponentStates& 
 }
 
 int UnsteadyRun::stop_early(const std::string& reason) {
-    const FileWriteReport checkpoint = write_step_checkpoint(
-        std::as_const(*solver_).state(), solver_->previous_state(), step_->save());
+    const FileWriteReport checkpoint = write_step_checkpoint(Levels::after_step, step_->save());
     const FileWriteReport solution =
         write_fields(world_, mesh_, *solver_, paths_.path(".h5"), step_->time(), paths_.provenance);
     log("[%8.2f s] %s: stopped after step %lld of %d (t = %.6g s); wrote %s and %s (continue "
@@ -580,8 +626,7 @@ int UnsteadyRun::run() {
         if ((paths_.checkpoint_every > 0 && r.step % paths_.checkpoint_every == 0 &&
              unconverged_.empty()) ||
             r.step == time.steps)
-            write_step_checkpoint(std::as_const(*solver_).state(), solver_->previous_state(),
-                                  step_->save());
+            write_step_checkpoint(Levels::after_step, step_->save());
     });
     observers_.push_back([this](const StepReport& r) {
         if (paths_.fields_every > 0 && r.step % paths_.fields_every == 0) write_surface(r.step);
@@ -589,6 +634,7 @@ int UnsteadyRun::run() {
 
     StopCheck stop_check(world_, paths_.max_wall_time_s, paths_.job_start);
     step_->interrupt = [&stop_check] { return stop_check.should_stop_within_step(); };
+    stepping_since_ = elapsed();
     while (step_->step() < time.steps) {
         if (step_->step() > first_step_)
             if (const std::string reason = stop_check.should_stop(); !reason.empty())

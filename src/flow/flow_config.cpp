@@ -90,14 +90,22 @@ void set_speed_index(FlowCase& c, double speed_index) {
 }
 
 namespace {
-// subiteration_start (numerics and time.start): true for extrapolated, false for
-// previous_step; the default when the key is absent.
-bool extrapolated_start(const ConfigSection& section, bool by_default) {
+// subiteration_start (numerics and time.start): true for extrapolated (or, in numerics,
+// extrapolated_quadratic, which *quadratic then reports), false for previous_step; the
+// default when the key is absent.
+bool extrapolated_start(const ConfigSection& section, bool by_default, bool* quadratic = nullptr) {
     const std::string kind =
         section.text("subiteration_start", by_default ? "extrapolated" : "previous_step");
+    const bool quadratic_allowed = quadratic != nullptr;
+    if (kind == "extrapolated_quadratic" && quadratic_allowed) {
+        *quadratic = true;
+        return true;
+    }
     if (kind != "previous_step" && kind != "extrapolated")
         section.fail("subiteration_start",
-                     "unknown start '" + kind + "' (valid: previous_step, extrapolated)");
+                     "unknown start '" + kind + "' (valid: previous_step, extrapolated" +
+                         (quadratic_allowed ? ", extrapolated_quadratic)"
+                                            : "; the extrapolation's order is numerics')"));
     return kind == "extrapolated";
 }
 
@@ -215,7 +223,8 @@ FlowCase read_flow_case(const ConfigSection& root) {
                              "limiter_refreeze_tolerance",
                              "limiter_refreeze_relaxation",
                              "limiter_refreeze_every_iteration",
-                             "anderson_depth"});
+                             "anderson_depth",
+                             "limiter_step_relaxation"});
         flow.flux = numerics.text("flux", flow.flux);
         try {
             numerical_flux(flow.flux);
@@ -268,7 +277,16 @@ FlowCase read_flow_case(const ConfigSection& root) {
                           "order 2 and freeze_limiter_after_orders (else use newton_krylov)");
         flow.limiter_subiterations =
             numerics.count("limiter_subiterations", flow.limiter_subiterations, 0);
-        flow.extrapolate_start = extrapolated_start(numerics, false);
+        flow.extrapolate_start = extrapolated_start(numerics, false, &flow.quadratic_extrapolation);
+        flow.limiter_step_relaxation =
+            numerics.number("limiter_step_relaxation", flow.limiter_step_relaxation);
+        if (!(flow.limiter_step_relaxation > 0.0 && flow.limiter_step_relaxation <= 1.0))
+            numerics.fail("limiter_step_relaxation", "must be in (0, 1]");
+        if (numerics.has("limiter_step_relaxation") &&
+            (flow.order != 2 || flow.limiter == Limiter::none))
+            numerics.fail("limiter_step_relaxation",
+                          "relaxes the limiter between physical steps: it needs order 2 and a "
+                          "limiter");
         flow.krylov_iterations =
             numerics.count("krylov_iterations", flow.krylov_iterations, 1, 1000);
         flow.preconditioner = numerics.text("preconditioner", flow.preconditioner);
@@ -393,6 +411,9 @@ FlowCase read_flow_case(const ConfigSection& root) {
     if (t.unsteady && flow.limiter_refreeze_tolerance > 0.0)
         time.fail("mode", "numerics.limiter_refreeze_tolerance is for steady runs (the "
                           "sub-iterations keep their step's limiter: limiter_subiterations)");
+    if (!t.unsteady && flow.limiter_step_relaxation < 1.0)
+        time.fail("mode", "numerics.limiter_step_relaxation is for unsteady runs (it relaxes "
+                          "the limiter from one physical step to the next)");
     if (t.unsteady && flow.anderson_depth > 0)
         time.fail("mode", "numerics.anderson_depth is for steady runs (it accelerates the "
                           "pseudo-time iterations to a steady state)");

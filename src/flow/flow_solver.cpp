@@ -2,6 +2,7 @@
 
 #include "core/collective_error.hpp"
 #include "flow/ale_geometry.hpp"
+#include "flow/step_start.hpp"
 #include "mesh/quality.hpp"
 
 #include <algorithm>
@@ -147,7 +148,26 @@ void FlowSolver::compute_gradients() {
                     settings_.limiter == Limiter::venkatakrishnan_wang ? wang_epsilon
                                                                        : reference_values_,
                     primitives_, bounds_, gradients_, &frozen_limiter_, limiter_frozen_);
+    if (limit && !step_limiter_.empty()) relax_limiter_toward_previous_step();
     distributed_.cell_halo.exchange(gradients_, 15);
+}
+
+// limiter_step_relaxation: the live factors (and the gradients they limited) become the
+// relaxed ones. The relaxed factor is at most the live one, and 0 where that is, so the
+// gradients scale by their ratio (no copy of the unlimited gradients).
+void FlowSolver::relax_limiter_toward_previous_step() {
+    const std::size_t owned = std::size_t(distributed_.mesh.owned_cell_count);
+    for (std::size_t c = 0; c < owned; ++c)
+        for (int k = 0; k < 5; ++k) {
+            double& factor = frozen_limiter_[5 * c + k];
+            if (!(factor > 0.0)) continue; // relaxed: 0 too
+            const double relaxed = relaxed_limiter_factor(step_limiter_[5 * c + k], factor,
+                                                          settings_.limiter_step_relaxation);
+            const double scale = relaxed / factor;
+            for (int i = 0; i < 3; ++i)
+                gradients_[15 * c + 3 * k + i] *= scale;
+            factor = relaxed;
+        }
 }
 
 Primitive FlowSolver::reconstructed(Index cell, const Vec3& x) const {
@@ -576,6 +596,7 @@ int FlowSolver::begin_physical_step(double dt, bool geometry_of_the_nodes) {
     if (!(dt > 0.0)) throw Error("flow: physical time step must be positive");
     if (time_step_ > 0.0 && std::abs(dt - time_step_) > 1e-12 * dt)
         throw Error("flow: BDF2 needs a constant physical time step");
+    if (settings_.quadratic_extrapolation) std::swap(state_nm2_, state_nm1_); // (reused)
     state_nm1_ = state_n_;
     state_n_ = state_;
     volume_nm1_ = volume_n_;
@@ -609,8 +630,16 @@ int FlowSolver::begin_physical_step(double dt, bool geometry_of_the_nodes) {
         ++cell_cfl_version_;
     }
     newton_start_relative_ = -1.0;
-    // The limiter of this step is set at its first sub-iteration (see FlowSettings).
+    // The limiter of this step is set at its first sub-iteration (see FlowSettings),
+    // relaxed from the previous step's factors if asked (none before the first step, nor
+    // after a restart from a checkpoint without them: the live limiter then).
     if (settings_.limiter_subiterations > 0) limiter_frozen_ = false;
+    const bool relax = settings_.limiter_step_relaxation < 1.0 && physical_step_ > 0 &&
+                       frozen_limiter_.size() == std::size_t(mesh.owned_cell_count) * 5;
+    if (relax)
+        step_limiter_ = frozen_limiter_;
+    else
+        step_limiter_.clear();
     subiterations_in_step_ = 0;
     return settings_.extrapolate_start && physical_step_ > 0 ? start_from_extrapolation() : 0;
 }
@@ -618,22 +647,19 @@ int FlowSolver::begin_physical_step(double dt, bool geometry_of_the_nodes) {
 // The residual of U^n in the new step's equations becomes the reference, and its limiter
 // counts as that of the step's first sub-iteration: the step's discrete equations stay
 // those of a start from U^n (a limiter evaluated at the extrapolated state moved Q by
-// 1e-3 on the spinning missile). Then the state moves to 2 U^n - U^(n-1) cell by cell
-// where that keeps density and pressure above half of U^n's.
+// 1e-3 on the spinning missile). Then the state moves to the extrapolation cell by cell
+// (extrapolated_cell_state: quadratic once three levels exist, if asked, else linear,
+// where that keeps density and pressure above half of U^n's).
 int FlowSolver::start_from_extrapolation() {
     evaluate_residual(second_order_now());
     freeze_limiter_for_step();
     const std::size_t owned = std::size_t(distributed_.mesh.owned_cell_count);
-    for (std::size_t i = 0; i < owned; ++i) {
-        double guess[5];
-        for (int k = 0; k < 5; ++k)
-            guess[k] = 2.0 * state_n_[5 * i + k] - state_nm1_[5 * i + k];
-        const Primitive now = primitive(&state_n_[5 * i], settings_.gas);
-        const Primitive next = primitive(guess, settings_.gas);
-        if (!(next.density > 0.5 * now.density && next.pressure > 0.5 * now.pressure)) continue;
-        for (int k = 0; k < 5; ++k)
-            state_[5 * i + k] = guess[k];
-    }
+    const bool quadratic = settings_.quadratic_extrapolation && physical_step_ >= 2 &&
+                           state_nm2_.size() == state_n_.size();
+    for (std::size_t i = 0; i < owned; ++i)
+        extrapolated_cell_state(&state_n_[5 * i], &state_nm1_[5 * i],
+                                quadratic ? &state_nm2_[5 * i] : nullptr, settings_.gas,
+                                &state_[5 * i]);
     surface_current_ = false;
     return 1;
 }

@@ -91,6 +91,25 @@ struct FlowSettings {
     // sub-iterations' drop is measured against stays that of U^n (one residual evaluation
     // more per step), so a good start is not asked for more orders than a plain one.
     bool extrapolate_start = false;
+    // With extrapolate_start: the quadratic extrapolation 3 U^n - 3 U^(n-1) + U^(n-2) of
+    // the three last time levels instead (subiteration_start: extrapolated_quadratic; the
+    // linear one where only two exist, where a cell's levels jump or where the quadratic
+    // would halve the density or pressure: extrapolated_cell_state). Its error is O(dt^3) where the
+    // linear one's is O(dt^2): on the spinning missile the start's Q within 1e-4 of the step's
+    // answer, so that one Newton step ends most steps (docs/performance.md, session 28) - where the
+    // limiter's history is smooth (limiter_step_relaxation); a limiter that alternates between
+    // steps makes it worse.
+    bool quadratic_extrapolation = false;
+    // Unsteady: the limiter factors of each step relaxed toward the live limiter of U^n,
+    // phi = min(phi_live, phi_live - (1 - r)(phi_live - phi_prev)) with phi_prev the previous
+    // step's factors, r this (1: the live limiter, the default). The live limiter frozen at
+    // U^n alternates between two values from one step to the next in cells that the
+    // spinning missile's mesh carries through a shock (0.3 <-> 0.8 in about 160 cells at
+    // the fins): each step's equations then change there, and that change is most of the
+    // step's start residual. The relaxation damps the alternation (r = 1/2 removes it for a
+    // gain of -1), as the steady refreeze's relaxation does; never above the live factor, so
+    // the reconstruction stays within the bounds the live limiter keeps.
+    double limiter_step_relaxation = 1.0;
     // Boundary condition of each marker: (marker name or prefix, condition).
     std::vector<std::pair<std::string, BoundaryKind>> boundaries;
     double lusgs_relaxation = 1.0; // omega >= 1 of the LU-SGS diagonal
@@ -370,6 +389,13 @@ class FlowSolver {
     const std::vector<double>& limited_gradients() const { return gradients_; } // 15 per cell
     std::vector<double>& previous_state() { return state_n_; }
     std::vector<double>& older_state() { return state_nm1_; }
+    // U^(n-2) within a step (quadratic_extrapolation; empty before it has one): what a
+    // checkpoint of the state before the step holds as the oldest level.
+    const std::vector<double>& oldest_state() const { return state_nm2_; }
+    // The limiter factors of the step before the current one (limiter_step_relaxation < 1;
+    // empty when the step took the live limiter): a checkpoint of the state before the step
+    // holds these. After a step, limiter_factors() are that step's.
+    const std::vector<double>& previous_step_limiter() const { return step_limiter_; }
 
   private:
     void update_geometry_caches();
@@ -380,6 +406,7 @@ class FlowSolver {
     // Jacobian) needs first.
     void derive_from_state();
     void compute_gradients();
+    void relax_limiter_toward_previous_step();
     void wang_epsilons(double* epsilon) const;
     void compute_residual(); // residual_ of the owned cells (spatial + unsteady terms)
     // The second-order (limited) primitive state of a cell at the point x, or the cell's
@@ -479,6 +506,8 @@ class FlowSolver {
     std::vector<double> swept_previous_;      // dV_f of the previous step
     std::vector<double> volume_at_positions_; // cell volumes of the geometry at positions_
     std::vector<double> volume_n_, volume_nm1_, state_n_, state_nm1_;
+    std::vector<double> state_nm2_;    // quadratic_extrapolation only
+    std::vector<double> step_limiter_; // the previous step's factors (relaxation)
     double time_step_ = 0.0;
     long long physical_step_ = 0;
     int subiterations_in_step_ = 0;
