@@ -413,39 +413,58 @@ TEST(FlowSolver, ExplicitStepsAreTheSameOnOneAndTwoRanks) {
     }
 }
 
+namespace {
+
+// The Sod tube of `cells` cells with dual time to t = 0.2 (dt = 0.2 / cells, physical CFL
+// about 0.37 at the shock; LU-SGS at CFL 10 to a relative drop of 1e-4 per step, 40
+// sub-iterations at most), the limiter relaxed between steps by `relaxation`: its L1
+// density error against the exact solution, per unit cross-section (x in [0, 1]); the most
+// sub-iterations a step took and the global state, if asked.
+double sod_l1_error(int cells, double relaxation, std::vector<double>* global = nullptr,
+                    int* most = nullptr) {
+    const test::ExactRiemann exact({1.0, 0.0, 1.0}, {0.125, 0.0, 0.1}, 1.4);
+    DistributedMesh distributed = sod_tube(cells);
+    FlowSettings settings = sod_settings();
+    settings.limiter_step_relaxation = relaxation;
+    FlowSolver solver(world(), distributed, settings);
+    start_sod(solver);
+    const Mesh& mesh = distributed.mesh;
+    int most_subiterations = 0;
+    for (int step = 0; step < cells; ++step) {
+        solver.begin_physical_step(0.2 / cells);
+        int sub = 0;
+        for (; sub < 40; ++sub)
+            if (solver.iterate(10.0).relative < 1e-4) break;
+        most_subiterations = std::max(most_subiterations, sub + 1);
+        solver.end_physical_step();
+    }
+    double error = 0.0;
+    for (Index c = 0; c < mesh.owned_cell_count; ++c) {
+        const double rho = solver.state()[std::size_t(c) * 5];
+        error += std::abs(rho - exact.sample((mesh.cell_centroid[c].x - 0.5) / 0.2).density) *
+                 mesh.cell_volume[c];
+    }
+    if (global) *global = gather_global(distributed, solver.state(), 5);
+    if (most) *most = most_subiterations;
+    return world().sum(error) / (0.02 * 0.02);
+}
+
+} // namespace
+
 TEST(FlowSolver, SodShockTubeWithDualTimeConvergesToTheExactSolution) {
     const test::ExactRiemann exact({1.0, 0.0, 1.0}, {0.125, 0.0, 0.1}, 1.4);
     EXPECT_NEAR(exact.star_pressure(), 0.30313, 1e-5); // Toro, table 4.2
     std::vector<double> errors;
     for (int cells : {50, 100, 200}) {
-        DistributedMesh distributed = sod_tube(cells);
-        FlowSolver solver(world(), distributed, sod_settings());
-        start_sod(solver);
-        const Mesh& mesh = distributed.mesh;
-        const double dt = 0.2 / cells; // physical CFL about 0.37 at the shock
+        std::vector<double> global;
         int most = 0;
-        for (int step = 0; step < cells; ++step) {
-            solver.begin_physical_step(dt);
-            int sub = 0;
-            for (; sub < 40; ++sub)
-                if (solver.iterate(10.0).relative < 1e-4) break;
-            most = std::max(most, sub + 1);
-            solver.end_physical_step();
-        }
-        double error = 0.0;
-        for (Index c = 0; c < mesh.owned_cell_count; ++c) {
-            const double x = mesh.cell_centroid[c].x;
-            const double rho = solver.state()[std::size_t(c) * 5];
-            error += std::abs(rho - exact.sample((x - 0.5) / 0.2).density) * mesh.cell_volume[c];
-        }
-        error = world().sum(error) / (0.02 * 0.02); // per unit cross-section: L1 over x in [0, 1]
+        const double error = sod_l1_error(cells, 1.0, &global, &most);
         if (world().is_root())
             std::printf("[ info ] Sod, %d cells: L1 density error %.4e, at most %d sub-iterations "
                         "per step\n",
                         cells, error, most);
         errors.push_back(error);
         if (cells == 100) {
-            const auto global = gather_global(distributed, solver.state(), 5);
             const auto serial = compare_with_serial("sod", global);
             // Unsteady runs agree to the sub-iteration convergence (relative drop 1e-4):
             // in L1 (pointwise, a shock shifted by a fraction of a cell differs by O(1)).
@@ -605,37 +624,6 @@ TEST(FlowSolver, AQuadraticStartSolvesTheSameUnsteadyEquations) {
     EXPECT_LT(reported_difference(quadratic, linear, what), 1e-6);
     EXPECT_LT(quadratic_start, linear_start); // (0.098 against 0.202 when written)
 }
-
-namespace {
-
-// The Sod tube with dual time as in SodShockTubeWithDualTimeConvergesToTheExactSolution
-// (LU-SGS, 1e-4 per step), the limiter relaxed between steps by `relaxation`: its L1
-// density error against the exact solution at t = 0.2, and its global state.
-double sod_l1_error(int cells, double relaxation, std::vector<double>* global = nullptr) {
-    const test::ExactRiemann exact({1.0, 0.0, 1.0}, {0.125, 0.0, 0.1}, 1.4);
-    DistributedMesh distributed = sod_tube(cells);
-    FlowSettings settings = sod_settings();
-    settings.limiter_step_relaxation = relaxation;
-    FlowSolver solver(world(), distributed, settings);
-    start_sod(solver);
-    const Mesh& mesh = distributed.mesh;
-    for (int step = 0; step < cells; ++step) {
-        solver.begin_physical_step(0.2 / cells);
-        for (int sub = 0; sub < 40; ++sub)
-            if (solver.iterate(10.0).relative < 1e-4) break;
-        solver.end_physical_step();
-    }
-    double error = 0.0;
-    for (Index c = 0; c < mesh.owned_cell_count; ++c) {
-        const double rho = solver.state()[std::size_t(c) * 5];
-        error += std::abs(rho - exact.sample((mesh.cell_centroid[c].x - 0.5) / 0.2).density) *
-                 mesh.cell_volume[c];
-    }
-    if (global) *global = gather_global(distributed, solver.state(), 5);
-    return world().sum(error) / (0.02 * 0.02);
-}
-
-} // namespace
 
 TEST(FlowSolver, ALimiterRelaxedBetweenStepsFollowsItsRule) {
     // Two runs in step: the first step takes the live limiter in both (no earlier factors),

@@ -94,11 +94,11 @@ struct FlowSettings {
     // With extrapolate_start: the quadratic extrapolation 3 U^n - 3 U^(n-1) + U^(n-2) of
     // the three last time levels instead (subiteration_start: extrapolated_quadratic; the
     // linear one where only two exist, where a cell's levels jump or where the quadratic
-    // would halve the density or pressure: extrapolated_cell_state). Its error is O(dt^3) where the
-    // linear one's is O(dt^2): on the spinning missile the start's Q within 1e-4 of the step's
-    // answer, so that one Newton step ends most steps (docs/performance.md, session 28) - where the
-    // limiter's history is smooth (limiter_step_relaxation); a limiter that alternates between
-    // steps makes it worse.
+    // would halve the density or pressure: extrapolated_cell_state). Its error is O(dt^3)
+    // where the linear one's is O(dt^2): on the spinning missile the start's Q is within
+    // 1e-4 of the step's answer, so that one Newton step ends most steps (docs/performance.md,
+    // session 28) - where the limiter's history is smooth (limiter_step_relaxation); a
+    // limiter that alternates between steps makes it worse.
     bool quadratic_extrapolation = false;
     // Unsteady: the limiter factors of each step relaxed toward the live limiter of U^n,
     // phi = min(phi_live, phi_live - (1 - r)(phi_live - phi_prev)) with phi_prev the previous
